@@ -1,0 +1,21 @@
+# Run as: cmake -DDIR=<core dir> -P check_core_purity.cmake
+# core/ may include the C++ standard library and Eigen only: no POSIX, Linux or driver
+# headers, no exceptions and no RTTI. Any match fails the build.
+file(GLOB_RECURSE files ${DIR}/*.h ${DIR}/*.cpp)
+set(bad "")
+foreach(f IN LISTS files)
+  file(STRINGS ${f} lines)
+  set(n 0)
+  foreach(line IN LISTS lines)
+    math(EXPR n "${n}+1")
+    if(line MATCHES "^[ \t]*#[ \t]*include[ \t]*[<\"](unistd|fcntl|termios|poll|pthread|dirent|dlfcn|signal|errno|time|linux/|sys/|asm/|net/|netinet/|arpa/|turbojpeg|toml|hal/|drivers/|firmware/|chrono|thread|mutex|fstream|iostream|filesystem|cstdio|stdio)")
+      string(APPEND bad "${f}:${n}: forbidden include: ${line}\n")
+    endif()
+    if(line MATCHES "(^|[^a-z_])(throw|try[ \t]*\\{|catch[ \t]*\\(|dynamic_cast|typeid)([^a-z_]|$)" AND NOT line MATCHES "^[ \t]*//")
+      string(APPEND bad "${f}:${n}: exceptions/RTTI: ${line}\n")
+    endif()
+  endforeach()
+endforeach()
+if(bad)
+  message(FATAL_ERROR "core/ must stay OS-free and exception-free:\n${bad}")
+endif()

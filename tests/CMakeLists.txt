@@ -1,0 +1,29 @@
+# Tests: unit tests mirroring core/, HAL contract tests, driver tests, closed-loop tests,
+# VM tests (tests/vm), fuzzers (tests/fuzz) and benchmarks (tests/bench).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# lrnav_add_gtest(<name> SOURCES ... [LIBS ...]): one gtest binary, its tests registered
+# with ctest one by one.
+function(lrnav_add_gtest name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main lrnav_warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+# Where the shared data sets are (../shared beside the checkout); tests that need them skip
+# with a message when they are absent.
+get_filename_component(LRNAV_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared ABSOLUTE)
+set(LRNAV_SHARED_DIR ${LRNAV_SHARED_DIR} CACHE PATH "The shared/ folder (data sets, dissertation)")
+add_library(lrnav_test_paths INTERFACE)
+target_compile_definitions(lrnav_test_paths INTERFACE LRNAV_SHARED_DIR="${LRNAV_SHARED_DIR}"
+  LRNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" LRNAV_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+file(GLOB children LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT children)
+foreach(child IN LISTS children)
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${child} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
+    add_subdirectory(${child})
+  endif()
+endforeach()
