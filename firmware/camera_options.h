@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: MIT
+// Options shared by the camera subcommands (lrnav camera, lrnav record) and a log sink that
+// writes driver messages to stderr.
+#pragma once
+
+#include "drivers/v4l2/v4l2_camera.h"
+#include "firmware/args.h"
+#include "hal/log.h"
+
+namespace lrnav::fw {
+
+// "<3>v4l2: message" lines on stderr (the syslog priority prefix of the firmware's log).
+class StderrLog final : public hal::Log {
+ public:
+  void write(hal::LogLevel level, const char* component, const char* message) override;
+};
+
+// --device, --formats, --size, --fps, --buffers.
+void declare_camera_options(Args& a, const char* default_fps);
+// Reads them into cfg; prints a message naming the bad option and returns false on error.
+bool read_camera_options(const Args& a, const char* command, v4l2::V4l2Config& cfg);
+
+// "GREY,YUYV,MJPG" -> request.formats. False (with the bad item in bad) when malformed.
+bool parse_format_list(const char* text, v4l2::FormatRequest& req, char* bad, int bad_size);
+// "640x480" -> width, height.
+bool parse_size(const char* text, uint32_t& w, uint32_t& h);
+
+}  // namespace lrnav::fw
