@@ -142,6 +142,9 @@ Status V4l2Camera::configure_format() {
   stream_.height = p.height;
   stream_.bytesperline = p.bytesperline;
   stream_.sizeimage = p.sizeimage;
+  stream_.colorspace = p.colorspace;
+  stream_.ycbcr_enc = p.ycbcr_enc;
+  stream_.quantization = p.quantization;
 
   // Frame rate: best effort (many devices have no TIMEPERFRAME), never a reason to fail.
   v4l2_streamparm parm{};

@@ -48,6 +48,9 @@ struct StreamInfo {
   uint32_t bytesperline = 0;
   uint32_t sizeimage = 0;
   Fraction interval{};   // as the device reports it after S_PARM (0/0 unknown)
+  uint32_t colorspace = 0;    // V4L2_COLORSPACE_*, V4L2_YCBCR_ENC_*, V4L2_QUANTIZATION_* as set
+  uint32_t ycbcr_enc = 0;
+  uint32_t quantization = 0;
   uint32_t n_buffers = 0;
   ScaleFactor jpeg_scale{};
 };
