@@ -54,7 +54,7 @@ bool write_pgm(const std::string& path, const GreyView& v) {
 
 int cmd_record(int argc, char** argv) {
   Args a("record", "--device /dev/videoN --frames N --out DIR [--full] [--fps HZ]");
-  declare_camera_options(a, "0");
+  declare_camera_options(a, "30");
   a.option("--frames", "N", "number of frames to record");
   a.option("--out", "DIR", "output folder (created if missing)");
   a.flag("--full", "write the whole grey image instead of the 32x24 frame");
