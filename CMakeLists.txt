@@ -6,10 +6,16 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+include(GNUInstallDirs)
 
 option(LRNAV_BUILD_TESTS "Build unit, contract and closed-loop tests" ON)
 option(LRNAV_BUILD_BENCH "Build Google Benchmark targets" ON)
 option(LRNAV_WERROR "Treat warnings as errors in project code" ON)
+set(LRNAV_SANITIZE "" CACHE STRING "Sanitizers for the whole build, e.g. address,undefined or thread")
+if(LRNAV_SANITIZE)
+  add_compile_options(-fsanitize=${LRNAV_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${LRNAV_SANITIZE})
+endif()
 
 # Frame size of the firmware build (the core is a template over it; see core/frame.h).
 set(LRNAV_FRAME_W 32 CACHE STRING "Frame width used by the firmware")
@@ -19,6 +25,13 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+# toml++ is used header-only in its no-exceptions mode (parse() returns a parse_result):
+# Debian's shared library is built with exceptions, so its ABI is not the one we want.
+set_target_properties(PkgConfig::TOMLPP PROPERTIES
+  INTERFACE_COMPILE_OPTIONS ""
+  INTERFACE_LINK_LIBRARIES ""
+  INTERFACE_LINK_OPTIONS ""
+  INTERFACE_COMPILE_DEFINITIONS "TOML_HEADER_ONLY=1;TOML_EXCEPTIONS=0;TOML_ENABLE_FORMATTERS=1")
 
 # Warnings for everything the project writes.
 add_library(lrnav_warnings INTERFACE)
@@ -35,6 +48,8 @@ add_subdirectory(core)
 add_subdirectory(hal)
 add_subdirectory(drivers)
 add_subdirectory(firmware)
+
+include(cmake/packaging.cmake)
 
 if(LRNAV_BUILD_TESTS)
   enable_testing()

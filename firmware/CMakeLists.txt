@@ -13,4 +13,4 @@ target_compile_definitions(lrnav_firmware PRIVATE LRNAV_VERSION="${PROJECT_VERSI
 add_executable(lrnav main.cpp)
 target_link_libraries(lrnav PRIVATE lrnav_firmware lrnav_warnings)
 target_compile_definitions(lrnav PRIVATE LRNAV_VERSION="${PROJECT_VERSION}")
-install(TARGETS lrnav RUNTIME DESTINATION bin)
+install(TARGETS lrnav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
