@@ -17,8 +17,13 @@ endfunction()
 get_filename_component(LRNAV_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared ABSOLUTE)
 set(LRNAV_SHARED_DIR ${LRNAV_SHARED_DIR} CACHE PATH "The shared/ folder (data sets, dissertation)")
 add_library(lrnav_test_paths INTERFACE)
+# LRNAV_EMULATOR: the prefix that runs a target program from a test ("" natively,
+# "qemu-aarch64 -L ..." in a cross build); tests that start lrnav use LRNAV_LRNAV_CMD.
+string(REPLACE ";" " " LRNAV_EMULATOR_STR "${CMAKE_CROSSCOMPILING_EMULATOR}")
 target_compile_definitions(lrnav_test_paths INTERFACE LRNAV_SHARED_DIR="${LRNAV_SHARED_DIR}"
-  LRNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" LRNAV_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  LRNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" LRNAV_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  LRNAV_EMULATOR="${LRNAV_EMULATOR_STR}"
+  LRNAV_LRNAV_CMD="${LRNAV_EMULATOR_STR} ${PROJECT_BINARY_DIR}/firmware/lrnav")
 
 file(GLOB children LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 list(SORT children)
