@@ -95,6 +95,10 @@ TEST(FlightRecorder, RejectsFilesThatAreNotRecorderFiles) {
 // Kills a writing process at random moments; everything up to the last complete record
 // must read back, in order, with its content intact.
 TEST(FlightRecorder, SurvivesSigkillAtRandomMoments) {
+  if (std::strlen(LRNAV_EMULATOR) > 0) {
+    // qemu-user's own threads can deadlock a forked child; the native suite runs this test.
+    GTEST_SKIP() << "fork-and-kill test is not run under " << LRNAV_EMULATOR;
+  }
   std::mt19937 rng(1234);
   const uint32_t slots = 4096;
   for (int trial = 0; trial < 12; ++trial) {
