@@ -1,0 +1,209 @@
+// SPDX-License-Identifier: MIT
+#include "core/safety_layer.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lrnav {
+namespace {
+constexpr float kDegToRad = 0.017453292519943295f;
+constexpr float kStepM = 0.02f;        // arc sampling step
+constexpr float kStepRad = 0.0436f;    // 2.5 degrees for rotation in place
+constexpr float kTurnSweepRad = 0.785f;  // rotation in place looks 45 degrees ahead
+}  // namespace
+
+const char* safety_action_name(SafetyAction a) {
+  switch (a) {
+    case SafetyAction::pass: return "pass";
+    case SafetyAction::slow: return "slow";
+    case SafetyAction::stop: return "stop";
+    case SafetyAction::hold: return "hold";
+  }
+  return "?";
+}
+
+const char* safety_reason_name(SafetyReason r) {
+  switch (r) {
+    case SafetyReason::none: return "none";
+    case SafetyReason::sonar_obstacle: return "sonar obstacle";
+    case SafetyReason::sonar_stale: return "sonar data stale or missing";
+    case SafetyReason::vision_obstacle: return "vision obstacle";
+    case SafetyReason::clearing: return "holding until the path is clear";
+    case SafetyReason::count_: break;
+  }
+  return "?";
+}
+
+void SafetyLayer::init(const SafetyConfig& cfg) {
+  *this = SafetyLayer{};
+  cfg_ = cfg;
+}
+
+// Obstacle points in the body frame that matter for travel direction dir (+1 forward,
+// -1 reverse, 0 rotation). A stale or invalid sonar contributes a point at its transducer,
+// i.e. an obstacle touching the robot on that side.
+int SafetyLayer::collect_obstacles(const SafetyInput& in, float dir,
+                                   std::array<Obstacle, kSafetyMaxSonars * 3 + 1>& obs) const {
+  int n = 0;
+  const int ns = std::clamp(in.n_sonars, 0, kSafetyMaxSonars);
+  for (int i = 0; i < ns; ++i) {
+    const SafetySonar& s = in.sonar[i];
+    const float h = s.heading_deg * kDegToRad;
+    const float cx = std::cos(h), sy = std::sin(h);
+    // Only transducers that look where we are going (any, when rotating).
+    if (dir > 0 && cx < -0.2f) continue;
+    if (dir < 0 && cx > 0.2f) continue;
+    const bool stale = !s.valid || s.t_us <= 0 || in.t_us - s.t_us > cfg_.sonar_stale_us || !std::isfinite(s.range_m);
+    if (stale) {
+      obs[n++] = {s.x_m, s.y_m, SafetyReason::sonar_stale};
+      continue;
+    }
+    const float r = std::max(0.0f, s.range_m);
+    // The echo may come from anywhere in the cone: take its centre and both edges.
+    const float half = cfg_.sonar_half_cone_deg * kDegToRad;
+    for (float d : {-half, 0.0f, half}) {
+      obs[n++] = {s.x_m + r * std::cos(h + d), s.y_m + r * std::sin(h + d), SafetyReason::sonar_obstacle};
+    }
+    (void)sy;
+  }
+  if (in.vision_valid && dir > 0 && std::isfinite(in.vision_free_m)) {
+    obs[n++] = {cfg_.footprint_length_m * 0.5f + std::max(0.0f, in.vision_free_m), 0.0f, SafetyReason::vision_obstacle};
+  }
+  return n;
+}
+
+// Distance the footprint can travel along the commanded motion before touching an
+// obstacle point; for rotation in place, an equivalent arc length at the footprint's corner.
+float SafetyLayer::free_distance(const SafetyInput& in, SafetyReason& reason) const {
+  reason = SafetyReason::none;
+  const float v = in.v_mps, w = in.w_radps;
+  const float hl = cfg_.footprint_length_m * 0.5f, hw = cfg_.footprint_width_m * 0.5f;
+  const bool rotating = std::fabs(v) < 0.01f;
+  if (rotating && std::fabs(w) < 1e-3f) return cfg_.lookahead_m;  // standing still
+  const float dir = rotating ? 0.0f : (v > 0 ? 1.0f : -1.0f);
+  std::array<Obstacle, kSafetyMaxSonars * 3 + 1> obs{};
+  const int n = collect_obstacles(in, dir, obs);
+  if (n == 0) {
+    if (cfg_.require_sonar && !in.vision_valid) {
+      reason = SafetyReason::sonar_stale;
+      return 0.0f;
+    }
+    return cfg_.lookahead_m;
+  }
+  // Pose of the robot after travelling s along the command; obstacle points are expressed
+  // in that pose and tested against the footprint rectangle.
+  const float corner = std::sqrt(hl * hl + hw * hw);
+  const int steps = rotating ? static_cast<int>(kTurnSweepRad / kStepRad) : static_cast<int>(cfg_.lookahead_m / kStepM);
+  float best = cfg_.lookahead_m;
+  for (int k = 0; k <= steps; ++k) {
+    float px, py, th, s;
+    if (rotating) {
+      th = (w > 0 ? 1.0f : -1.0f) * kStepRad * static_cast<float>(k);
+      px = py = 0;
+      s = std::fabs(th) * corner;
+    } else {
+      s = kStepM * static_cast<float>(k);
+      const float sd = dir * s;
+      const float kappa = w / v;  // curvature, signed with the direction of travel
+      th = kappa * sd;
+      if (std::fabs(kappa) < 1e-4f) {
+        px = sd;
+        py = 0;
+      } else {
+        px = std::sin(th) / kappa;
+        py = (1.0f - std::cos(th)) / kappa;
+      }
+    }
+    const float c = std::cos(th), sn = std::sin(th);
+    for (int i = 0; i < n; ++i) {
+      const float dx = obs[i].x - px, dy = obs[i].y - py;
+      const float lx = c * dx + sn * dy, ly = -sn * dx + c * dy;
+      const float margin = rotating ? cfg_.turn_margin_m : 0.0f;
+      const bool inside = std::fabs(lx) <= hl + margin && std::fabs(ly) <= hw + margin;
+      if (inside) {
+        if (s < best || reason == SafetyReason::none) {
+          best = std::min(best, s);
+          reason = obs[i].reason;
+        }
+      }
+    }
+    if (reason != SafetyReason::none) break;
+  }
+  if (rotating) {
+    // For rotation the only question is whether the sweep is clear of turn_margin.
+    return reason == SafetyReason::none ? cfg_.lookahead_m : 0.0f;
+  }
+  return best;
+}
+
+void SafetyLayer::record(int64_t t, SafetyAction a, SafetyReason r, float free_m) {
+  if (a == last_action_) return;
+  if (a != SafetyAction::pass) ++counts_[static_cast<int>(r)];
+  if (a == SafetyAction::stop) ++stops_;
+  const int idx = (ev_head_ + ev_count_) % kEventCapacity;
+  events_[idx] = {t, a, r, free_m};
+  if (ev_count_ < kEventCapacity) ++ev_count_;
+  else ev_head_ = (ev_head_ + 1) % kEventCapacity;
+  last_action_ = a;
+}
+
+int SafetyLayer::drain_events(SafetyEvent* out, int max) {
+  int n = 0;
+  while (ev_count_ > 0 && n < max) {
+    out[n++] = events_[ev_head_];
+    ev_head_ = (ev_head_ + 1) % kEventCapacity;
+    --ev_count_;
+  }
+  return n;
+}
+
+SafetyOutput SafetyLayer::filter(const SafetyInput& in) {
+  SafetyOutput out;
+  float v = std::isfinite(in.v_mps) ? in.v_mps : 0.0f;
+  float w = std::isfinite(in.w_radps) ? in.w_radps : 0.0f;
+  v = std::clamp(v, -cfg_.max_speed_mps, cfg_.max_speed_mps);
+  SafetyInput q = in;
+  q.v_mps = v;
+  q.w_radps = w;
+  SafetyReason reason;
+  const float free_m = free_distance(q, reason);
+  out.free_m = free_m;
+  const bool rotating = std::fabs(v) < 0.01f;
+  const bool blocked = rotating ? (reason != SafetyReason::none) : (free_m < cfg_.stop_distance_m);
+
+  if (blocked) {
+    holding_ = true;
+    clear_since_us_ = -1;
+    out.action = SafetyAction::stop;
+    out.reason = reason == SafetyReason::none ? SafetyReason::sonar_obstacle : reason;
+    record(in.t_us, out.action, out.reason, free_m);
+    return out;  // zero velocity
+  }
+  if (holding_) {
+    if (clear_since_us_ < 0) clear_since_us_ = in.t_us;
+    if (in.t_us - clear_since_us_ < cfg_.clear_hold_us) {
+      out.action = SafetyAction::hold;
+      out.reason = SafetyReason::clearing;
+      record(in.t_us, out.action, out.reason, free_m);
+      return out;
+    }
+    holding_ = false;
+  }
+  out.w_radps = w;
+  out.v_mps = v;
+  if (!rotating && free_m < cfg_.slow_distance_m) {
+    const float span = std::max(1e-3f, cfg_.slow_distance_m - cfg_.stop_distance_m);
+    const float lim = cfg_.max_speed_mps * std::clamp((free_m - cfg_.stop_distance_m) / span, 0.0f, 1.0f);
+    if (std::fabs(v) > lim) {
+      const float scale = lim / std::fabs(v);
+      out.v_mps = v * scale;
+      out.w_radps = w * scale;  // keep the arc: scale both
+      out.action = SafetyAction::slow;
+      out.reason = reason == SafetyReason::none ? SafetyReason::sonar_obstacle : reason;
+    }
+  }
+  record(in.t_us, out.action, out.reason, free_m);
+  return out;
+}
+
+}  // namespace lrnav

@@ -1,0 +1,102 @@
+// SPDX-License-Identifier: MIT
+// The protective layer between the explorer and the base (issue #10). Every velocity
+// command passes through SafetyLayer::filter(); the explorer has no other path to the
+// motors. It predicts the footprint along the commanded arc (or rotation in place), finds
+// the free distance to the nearest sonar echo or vision obstacle in the direction of
+// travel, and
+//   - limits the speed linearly from max_speed at slow_distance down to 0 at stop_distance,
+//   - stops (protective stop) below stop_distance from the footprint,
+//   - treats stale or missing sonar data in the direction of travel as an obstacle,
+//   - after a stop, holds until the path has been clear for clear_hold_us.
+// Body frame: x forward, y left, angles counter-clockwise (REP-103, like hal/base.h).
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+namespace lrnav {
+
+struct SafetyConfig {
+  float footprint_length_m = 0.50f;  // Pioneer 3-AT
+  float footprint_width_m = 0.49f;
+  float stop_distance_m = 0.35f;     // protective stop below this free distance (from the footprint)
+  float slow_distance_m = 1.20f;     // no speed limit above this free distance
+  float turn_margin_m = 0.05f;       // clearance needed to rotate in place
+  float max_speed_mps = 0.5f;
+  float lookahead_m = 2.0f;          // how far along the arc obstacles are searched
+  int64_t sonar_stale_us = 300000;   // a reading older than this counts as an obstacle
+  int64_t clear_hold_us = 1000000;   // resume only after the path was clear this long
+  bool require_sonar = true;         // false: a base without sonars, vision cue only
+  float sonar_half_cone_deg = 15.0f;
+};
+
+inline constexpr int kSafetyMaxSonars = 16;
+
+struct SafetySonar {
+  float x_m = 0, y_m = 0, heading_deg = 0;  // transducer pose on the body
+  float range_m = 0;
+  int64_t t_us = 0;                         // 0 = never reported
+  bool valid = false;
+};
+
+struct SafetyInput {
+  int64_t t_us = 0;
+  float v_mps = 0;      // the explorer's command
+  float w_radps = 0;
+  int n_sonars = 0;
+  std::array<SafetySonar, kSafetyMaxSonars> sonar{};
+  bool vision_valid = false;
+  float vision_free_m = 0;  // free floor ahead seen by the vision cue (forward travel only)
+};
+
+enum class SafetyAction : uint8_t { pass, slow, stop, hold };
+enum class SafetyReason : uint8_t { none, sonar_obstacle, sonar_stale, vision_obstacle, clearing, count_ };
+
+const char* safety_action_name(SafetyAction a);
+const char* safety_reason_name(SafetyReason r);
+
+struct SafetyOutput {
+  float v_mps = 0;
+  float w_radps = 0;
+  SafetyAction action = SafetyAction::pass;
+  SafetyReason reason = SafetyReason::none;
+  float free_m = 0;     // free distance along the commanded path
+};
+
+struct SafetyEvent {
+  int64_t t_us = 0;
+  SafetyAction action = SafetyAction::pass;
+  SafetyReason reason = SafetyReason::none;
+  float free_m = 0;
+};
+
+class SafetyLayer {
+ public:
+  void init(const SafetyConfig& cfg);
+  SafetyOutput filter(const SafetyInput& in);
+
+  // Counters of interventions (a transition into slow/stop/hold), by reason.
+  uint32_t interventions(SafetyReason r) const { return counts_[static_cast<int>(r)]; }
+  uint32_t protective_stops() const { return stops_; }
+  // Events since the last drain, oldest first; at most kEventCapacity are kept.
+  static constexpr int kEventCapacity = 16;
+  int drain_events(SafetyEvent* out, int max);
+  const SafetyConfig& config() const { return cfg_; }
+
+ private:
+  struct Obstacle { float x, y; SafetyReason reason; };
+  int collect_obstacles(const SafetyInput& in, float dir, std::array<Obstacle, kSafetyMaxSonars * 3 + 1>& obs) const;
+  float free_distance(const SafetyInput& in, SafetyReason& reason) const;
+  void record(int64_t t, SafetyAction a, SafetyReason r, float free_m);
+
+  SafetyConfig cfg_{};
+  SafetyAction last_action_ = SafetyAction::pass;
+  bool holding_ = false;
+  int64_t clear_since_us_ = -1;
+  std::array<uint32_t, static_cast<int>(SafetyReason::count_)> counts_{};
+  uint32_t stops_ = 0;
+  std::array<SafetyEvent, kEventCapacity> events_{};
+  int ev_head_ = 0, ev_count_ = 0;
+};
+
+}  // namespace lrnav

@@ -1,0 +1,175 @@
+// SPDX-License-Identifier: MIT
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/safety_layer.h"
+
+namespace lrnav {
+namespace {
+
+// A ring like the Pioneer 3-AT's: 8 front transducers (90..-90 deg), 8 rear (-90..-270).
+constexpr float kRing[16][3] = {
+    {0.069f, 0.136f, 90},    {0.114f, 0.119f, 50},    {0.148f, 0.078f, 30},    {0.166f, 0.027f, 10},
+    {0.166f, -0.027f, -10},  {0.148f, -0.078f, -30},  {0.114f, -0.119f, -50},  {0.069f, -0.136f, -90},
+    {-0.157f, -0.136f, -90}, {-0.203f, -0.119f, -130}, {-0.237f, -0.078f, -150}, {-0.255f, -0.027f, -170},
+    {-0.255f, 0.027f, 170},  {-0.237f, 0.078f, 150},  {-0.203f, 0.119f, 130},  {-0.157f, 0.136f, 90}};
+
+SafetyInput clear_input(int64_t t_us, float v, float w, float range = 5.0f) {
+  SafetyInput in;
+  in.t_us = t_us;
+  in.v_mps = v;
+  in.w_radps = w;
+  in.n_sonars = 16;
+  for (int i = 0; i < 16; ++i) in.sonar[i] = {kRing[i][0], kRing[i][1], kRing[i][2], range, t_us, true};
+  return in;
+}
+
+// An obstacle straight ahead at distance d from the front of the footprint (0.25 m).
+SafetyInput obstacle_ahead(int64_t t_us, float v, float d) {
+  SafetyInput in = clear_input(t_us, v, 0);
+  for (int i : {3, 4}) in.sonar[i].range_m = 0.25f + d - kRing[i][0];
+  return in;
+}
+
+class Safety : public ::testing::Test {
+ protected:
+  void SetUp() override { layer.init(cfg); }
+  SafetyConfig cfg;
+  SafetyLayer layer;
+};
+
+TEST_F(Safety, PassesWhenClear) {
+  const SafetyOutput o = layer.filter(clear_input(1000, 0.4f, 0.1f));
+  EXPECT_EQ(o.action, SafetyAction::pass);
+  EXPECT_FLOAT_EQ(o.v_mps, 0.4f);
+  EXPECT_FLOAT_EQ(o.w_radps, 0.1f);
+  EXPECT_EQ(layer.protective_stops(), 0u);
+}
+
+TEST_F(Safety, SpeedLimitShrinksLinearlyWithFreeDistance) {
+  float last = 1e9f;
+  for (float d = 1.1f; d > 0.4f; d -= 0.1f) {
+    SafetyLayer l;
+    l.init(cfg);
+    const SafetyOutput o = l.filter(obstacle_ahead(1000, 0.5f, d));
+    // Expected limit: max * (free - stop) / (slow - stop), free measured to 2 cm.
+    const float lim = cfg.max_speed_mps * (o.free_m - cfg.stop_distance_m) / (cfg.slow_distance_m - cfg.stop_distance_m);
+    EXPECT_NEAR(o.free_m, d, 0.03f) << d;
+    EXPECT_NEAR(o.v_mps, std::min(0.5f, lim), 1e-4f) << d;
+    EXPECT_LE(o.v_mps, last);
+    EXPECT_EQ(o.action, SafetyAction::slow) << d;
+    last = o.v_mps;
+  }
+}
+
+TEST_F(Safety, ProtectiveStopBelowStopDistanceThenHoldOffUntilClearLongEnough) {
+  SafetyOutput o = layer.filter(obstacle_ahead(1000, 0.3f, 0.30f));
+  EXPECT_EQ(o.action, SafetyAction::stop);
+  EXPECT_EQ(o.reason, SafetyReason::sonar_obstacle);
+  EXPECT_EQ(o.v_mps, 0.0f);
+  EXPECT_EQ(o.w_radps, 0.0f);
+  EXPECT_EQ(layer.protective_stops(), 1u);
+  // The obstacle goes away: the layer holds for clear_hold_us, then passes.
+  int64_t t = 2000;
+  o = layer.filter(clear_input(t, 0.3f, 0));
+  EXPECT_EQ(o.action, SafetyAction::hold);
+  EXPECT_EQ(o.v_mps, 0.0f);
+  t += cfg.clear_hold_us - 1000;
+  o = layer.filter(clear_input(t, 0.3f, 0));
+  EXPECT_EQ(o.action, SafetyAction::hold);
+  t += 2000;
+  o = layer.filter(clear_input(t, 0.3f, 0));
+  EXPECT_EQ(o.action, SafetyAction::pass);
+  EXPECT_FLOAT_EQ(o.v_mps, 0.3f);
+  // An obstacle reappearing during the hold restarts the clear timer.
+  o = layer.filter(obstacle_ahead(t + 1000, 0.3f, 0.2f));
+  EXPECT_EQ(o.action, SafetyAction::stop);
+  EXPECT_EQ(layer.protective_stops(), 2u);
+  SafetyEvent ev[8];
+  const int n = layer.drain_events(ev, 8);
+  ASSERT_GE(n, 3);
+  EXPECT_EQ(ev[0].action, SafetyAction::stop);
+  EXPECT_EQ(ev[1].action, SafetyAction::hold);
+}
+
+TEST_F(Safety, StaleOrMissingSonarInTheDirectionOfTravelStops) {
+  SafetyInput in = clear_input(1000000, 0.3f, 0);
+  in.sonar[4].t_us = 1000000 - cfg.sonar_stale_us - 1;  // one front transducer went quiet
+  SafetyOutput o = layer.filter(in);
+  EXPECT_EQ(o.action, SafetyAction::stop);
+  EXPECT_EQ(o.reason, SafetyReason::sonar_stale);
+  // A stale rear transducer does not matter when driving forward.
+  SafetyLayer l2;
+  l2.init(cfg);
+  in = clear_input(1000000, 0.3f, 0);
+  in.sonar[11].valid = false;
+  EXPECT_EQ(l2.filter(in).action, SafetyAction::pass);
+  // No sonar data at all: stop.
+  SafetyLayer l3;
+  l3.init(cfg);
+  in = clear_input(1000000, 0.3f, 0);
+  in.n_sonars = 0;
+  EXPECT_EQ(l3.filter(in).action, SafetyAction::stop);
+}
+
+TEST_F(Safety, RearSonarsUsedWhenReversing) {
+  SafetyInput in = clear_input(1000, -0.2f, 0);
+  for (int i : {11, 12}) in.sonar[i].range_m = 0.1f;  // something close behind
+  SafetyOutput o = layer.filter(in);
+  EXPECT_EQ(o.action, SafetyAction::stop);
+  // ...but the same echo does not stop forward travel.
+  SafetyLayer l2;
+  l2.init(cfg);
+  in.v_mps = 0.2f;
+  EXPECT_EQ(l2.filter(in).action, SafetyAction::pass);
+}
+
+TEST_F(Safety, ArcAndRotationSweepTheFootprint) {
+  // An obstacle ahead-left: straight travel is clear of it, a left arc runs into it.
+  SafetyInput in = clear_input(1000, 0.3f, 0);
+  in.sonar[1].range_m = 0.35f;  // 50 deg left, about 0.34 m ahead and 0.39 m left
+  SafetyOutput straight = layer.filter(in);
+  EXPECT_EQ(straight.action, SafetyAction::pass);
+  SafetyLayer l2;
+  l2.init(cfg);
+  in.w_radps = 1.5f;  // tight left arc
+  EXPECT_LT(l2.filter(in).free_m, straight.free_m);
+  // Rotation in place with a wall within the swept circle is stopped; a clear sweep passes.
+  SafetyLayer l3;
+  l3.init(cfg);
+  SafetyInput rot = clear_input(1000, 0.0f, 0.8f);
+  rot.sonar[0].range_m = 0.08f;  // 90 deg left, touching the corner's sweep
+  EXPECT_EQ(l3.filter(rot).action, SafetyAction::stop);
+  SafetyLayer l4;
+  l4.init(cfg);
+  EXPECT_EQ(l4.filter(clear_input(1000, 0.0f, 0.8f, 0.5f)).action, SafetyAction::pass);
+}
+
+TEST_F(Safety, VisionCueAloneWhenTheBaseHasNoSonars) {
+  cfg.require_sonar = false;
+  layer.init(cfg);
+  SafetyInput in;
+  in.t_us = 1000;
+  in.v_mps = 0.4f;
+  in.vision_valid = true;
+  in.vision_free_m = 0.2f;
+  SafetyOutput o = layer.filter(in);
+  EXPECT_EQ(o.action, SafetyAction::stop);
+  EXPECT_EQ(o.reason, SafetyReason::vision_obstacle);
+  SafetyLayer l2;
+  l2.init(cfg);
+  in.vision_free_m = 3.0f;
+  EXPECT_EQ(l2.filter(in).action, SafetyAction::pass);
+}
+
+TEST_F(Safety, NonFiniteCommandsBecomeZeroAndSpeedIsClamped) {
+  SafetyOutput o = layer.filter(clear_input(1000, NAN, INFINITY));
+  EXPECT_EQ(o.v_mps, 0.0f);
+  EXPECT_EQ(o.w_radps, 0.0f);
+  o = layer.filter(clear_input(2000, 9.0f, 0));
+  EXPECT_FLOAT_EQ(o.v_mps, cfg.max_speed_mps);
+}
+
+}  // namespace
+}  // namespace lrnav
