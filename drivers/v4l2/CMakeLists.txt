@@ -1,6 +1,5 @@
 # lrnav_drv_v4l2: hal::Camera over Video4Linux2 (memory-mapped streaming, GREY/YUYV/MJPEG).
 add_library(lrnav_drv_v4l2 STATIC
-  unique_fd.cpp
   memory_mapping.cpp
   errno_status.cpp
   fourcc.cpp

@@ -5,7 +5,7 @@
 #include <array>
 
 #include "drivers/v4l2/memory_mapping.h"
-#include "drivers/v4l2/unique_fd.h"
+#include "drivers/os/unique_fd.h"
 #include "drivers/v4l2/v4l2_device.h"
 
 namespace lrnav::v4l2 {
@@ -42,7 +42,7 @@ class KernelV4l2Device final : public V4l2Device {
 
  private:
   Status xioctl(unsigned long request, void* arg);
-  UniqueFd fd_;
+  os::UniqueFd fd_;
   std::array<MemoryMapping, kMaxBuffers> maps_{};
 };
 

@@ -3,6 +3,10 @@
 add_executable(lrnav_v4l2_vm_check v4l2_vm_check.cpp)
 target_link_libraries(lrnav_v4l2_vm_check PRIVATE lrnav_drv_v4l2 lrnav_warnings)
 
+# The VM is x86-64 (qemu TCG): the test binaries must be host x86-64 builds.
+if(CMAKE_CROSSCOMPILING OR NOT CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  return()
+endif()
 set(LRNAV_VM_CACHE ${PROJECT_BINARY_DIR}/vm-cache CACHE PATH "Where the VM tests keep the downloaded kernel")
 add_test(NAME vm_v4l2
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run-vm.sh
