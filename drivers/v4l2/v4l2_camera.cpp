@@ -332,13 +332,11 @@ Status V4l2Camera::recover_lost(int64_t deadline_us) {
     }
     clock_.sleep_until_us(next_reopen_us_);
   }
-  ++counters_.reopens;  // attempts; counted back below when it fails
   // The loss was logged once (on_lost); failed attempts to reopen are logged at debug level.
   quiet_ = true;
   Status s = open_and_stream();
   quiet_ = false;
   if (!s.ok()) {
-    --counters_.reopens;
     const int64_t delay = backoff_.next_delay_us();
     next_reopen_us_ = clock_.now_us() + delay;
     hal::logf(log_, hal::LogLevel::debug, kLog, "%s: reopen failed (%s), next attempt in %lld ms", cfg_.device,
@@ -346,6 +344,7 @@ Status V4l2Camera::recover_lost(int64_t deadline_us) {
     return Status{Errc::no_device, s.sys_errno};
   }
   ++status_.restarts;
+  ++counters_.reopens;
   counters_.consecutive_stalls = 0;
   backoff_.reset();
   hal::logf(log_, hal::LogLevel::notice, kLog, "%s: device back, streaming again (reopen %u)", cfg_.device,
@@ -362,23 +361,10 @@ Status V4l2Camera::requeue(uint32_t index) {
   return dev_.queue_buffer(b);
 }
 
-Status V4l2Camera::next_frame(hal::CapturedFrame& out, int32_t timeout_ms) {
-  if (timeout_ms < 0) timeout_ms = cfg_.stall_timeout_ms;
-  const int64_t deadline = clock_.now_us() + static_cast<int64_t>(timeout_ms) * 1000;
-  switch (status_.state) {
-    case hal::CameraState::closed: return Errc::bad_state;
-    case hal::CameraState::failed: return last_failure_;
-    case hal::CameraState::lost:
-      if (Status s = recover_lost(deadline); !s.ok()) return s;
-      break;
-    case hal::CameraState::stalled:
-      if (Status s = restart_stream(); !s.ok()) return s;
-      break;
-    case hal::CameraState::streaming: break;
-  }
-  // Bounded: each pass either returns or consumes one buffer (skipped as corrupt/errored).
-  for (uint32_t pass = 0; pass < 4 * kMaxBuffers + 4; ++pass) {
-    const int64_t left_us = deadline - clock_.now_us();
+Status V4l2Camera::wait_and_dequeue(int64_t deadline_us, int32_t timeout_ms, v4l2_buffer& b) {
+  // Bounded: spurious wake-ups (EAGAIN after POLLIN) are retried until the deadline.
+  for (uint32_t pass = 0; pass < 64; ++pass) {
+    const int64_t left_us = deadline_us - clock_.now_us();
     const int32_t left_ms = left_us > 0 ? static_cast<int32_t>((left_us + 999) / 1000) : 0;
     const Status w = dev_.wait_readable(left_ms);
     if (w.code == Errc::timeout) {
@@ -398,72 +384,91 @@ Status V4l2Camera::next_frame(hal::CapturedFrame& out, int32_t timeout_ms) {
       set_state(hal::CameraState::stalled);
       return w;
     }
-    v4l2_buffer b{};
+    b = v4l2_buffer{};
     b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
     b.memory = V4L2_MEMORY_MMAP;
     const Status d = dev_.dequeue_buffer(b);
-    if (!d.ok()) {
-      if (d.code == Errc::no_device) return on_lost(d, "VIDIOC_DQBUF");
-      if (d.code == Errc::busy && w.ok()) continue;  // spurious wake-up
-      ++counters_.ioctl_failures;
-      status_.last_errno = d.sys_errno;
-      // POLLERR with nothing to dequeue, or EIO: the stream is broken; restart it next call.
-      fail_message(hal::LogLevel::error, "%s: VIDIOC_DQBUF failed: %s; restarting the stream", cfg_.device,
-                   w.ok() ? status_text(d) : "poll reported an error");
-      set_state(hal::CameraState::stalled);
-      return Status{Errc::io, d.sys_errno};
-    }
-    if (b.index >= stream_.n_buffers) {
-      ++counters_.ioctl_failures;
+    if (d.ok()) {
+      if (b.index < stream_.n_buffers) return {};
+      ++counters_.ioctl_failures;  // an index we never mapped: ignore it
       continue;
     }
-    Status x{};
-    if (b.flags & V4L2_BUF_FLAG_ERROR) {
-      ++counters_.buffer_errors;
-      x = Errc::corrupt;
-    } else {
-      size_t used = b.bytesused;
-      const size_t len = dev_.buffer_length(b.index);
-      if (used == 0 || used > len) used = len;
-      x = extractor_.extract(dev_.buffer_data(b.index), used, out.frame);
-      if (x.code == Errc::corrupt) {
-        if (is_jpeg(stream_.fourcc)) {
-          ++status_.corrupt;
-          if (status_.corrupt == 1 || status_.corrupt % 100 == 0)
-            hal::logf(log_, hal::LogLevel::warning, kLog, "%s: corrupt MJPEG frame skipped (%u so far): %s",
-                      cfg_.device, status_.corrupt, extractor_.decoder().last_error());
-        } else {
-          ++counters_.short_frames;
-          ++status_.corrupt;
-        }
+    if (d.code == Errc::no_device) return on_lost(d, "VIDIOC_DQBUF");
+    if (d.code == Errc::busy && w.ok()) continue;
+    ++counters_.ioctl_failures;
+    status_.last_errno = d.sys_errno;
+    // POLLERR with nothing to dequeue, or EIO: the stream is broken; restart it next call.
+    fail_message(hal::LogLevel::error, "%s: VIDIOC_DQBUF failed: %s; restarting the stream", cfg_.device,
+                 w.ok() ? status_text(d) : "poll reported an error");
+    set_state(hal::CameraState::stalled);
+    return Status{Errc::io, d.sys_errno};
+  }
+  ++status_.stalls;  // woken 64 times without a frame: as good as a stall
+  ++counters_.consecutive_stalls;
+  set_state(hal::CameraState::stalled);
+  return Status{Errc::timeout, 0};
+}
+
+Status V4l2Camera::consume(const v4l2_buffer& b, hal::CapturedFrame& out) {
+  Status x{};
+  if (b.flags & V4L2_BUF_FLAG_ERROR) {
+    ++counters_.buffer_errors;
+    x = Errc::corrupt;
+  } else {
+    const size_t len = dev_.buffer_length(b.index);
+    const size_t used = (b.bytesused == 0 || b.bytesused > len) ? len : b.bytesused;
+    x = extractor_.extract(dev_.buffer_data(b.index), used, out.frame);
+    if (x.code == Errc::corrupt) {
+      ++status_.corrupt;
+      if (!is_jpeg(stream_.fourcc)) {
+        ++counters_.short_frames;
+      } else if (status_.corrupt == 1 || status_.corrupt % 100 == 0) {
+        hal::logf(log_, hal::LogLevel::warning, kLog, "%s: corrupt MJPEG frame skipped (%u so far): %s", cfg_.device,
+                  status_.corrupt, extractor_.decoder().last_error());
       }
     }
-    if (x.ok()) {
-      if ((b.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC &&
-          (b.timestamp.tv_sec != 0 || b.timestamp.tv_usec != 0)) {
-        out.t_us = static_cast<int64_t>(b.timestamp.tv_sec) * 1000000 + b.timestamp.tv_usec;
-      } else {
-        out.t_us = clock_.now_us();
-      }
-      out.sequence = b.sequence;
+  }
+  if (x.ok()) {
+    const bool monotonic = (b.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
+    if (monotonic && (b.timestamp.tv_sec != 0 || b.timestamp.tv_usec != 0))
+      out.t_us = static_cast<int64_t>(b.timestamp.tv_sec) * 1000000 + b.timestamp.tv_usec;
+    else
+      out.t_us = clock_.now_us();
+    out.sequence = b.sequence;
+    ++status_.frames;
+    counters_.consecutive_stalls = 0;
+  }
+  if (Status q = requeue(b.index); !q.ok()) {
+    ++counters_.ioctl_failures;
+    if (q.code == Errc::no_device) {
+      const Status lost = on_lost(q, "VIDIOC_QBUF");
+      return x.ok() ? Status{} : lost;  // a good frame is still delivered; the loss shows next call
     }
-    if (Status q = requeue(b.index); !q.ok()) {
-      ++counters_.ioctl_failures;
-      if (q.code == Errc::no_device) {
-        Status lost = on_lost(q, "VIDIOC_QBUF");
-        if (x.ok()) {
-          ++status_.frames;  // the frame itself is good; the loss shows on the next call
-          return {};
-        }
-        return lost;
-      }
-      fail_message(hal::LogLevel::error, "%s: VIDIOC_QBUF %u failed: %s", cfg_.device, b.index, status_text(q));
-    }
-    if (x.ok()) {
-      ++status_.frames;
-      counters_.consecutive_stalls = 0;
-      return {};
-    }
+    // One buffer fewer in the ring; the stream goes on with the others (a stall restarts all).
+    fail_message(hal::LogLevel::error, "%s: VIDIOC_QBUF %u failed: %s", cfg_.device, b.index, status_text(q));
+  }
+  return x;
+}
+
+Status V4l2Camera::next_frame(hal::CapturedFrame& out, int32_t timeout_ms) {
+  if (timeout_ms < 0) timeout_ms = cfg_.stall_timeout_ms;
+  const int64_t deadline = clock_.now_us() + static_cast<int64_t>(timeout_ms) * 1000;
+  switch (status_.state) {
+    case hal::CameraState::closed: return Errc::bad_state;
+    case hal::CameraState::failed: return last_failure_;
+    case hal::CameraState::lost:
+      if (Status s = recover_lost(deadline); !s.ok()) return s;
+      break;
+    case hal::CameraState::stalled:
+      if (Status s = restart_stream(); !s.ok()) return s;
+      break;
+    case hal::CameraState::streaming: break;
+  }
+  // Bounded: each pass consumes one buffer; corrupt ones are skipped until the deadline.
+  for (uint32_t pass = 0; pass < 4 * kMaxBuffers + 4; ++pass) {
+    v4l2_buffer b{};
+    if (Status s = wait_and_dequeue(deadline, timeout_ms, b); !s.ok()) return s;
+    const Status x = consume(b, out);
     if (x.code != Errc::corrupt) return x;
   }
   return Status{Errc::corrupt, 0};

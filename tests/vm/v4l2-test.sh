@@ -21,6 +21,20 @@ if lrnav record --device /dev/video0 --frames 5 --out /tmp/rec && [ -f /tmp/rec/
 else
   echo "CHECK record: FAIL"; fail=$((fail + 1))
 fi
+if lrnav record --device /dev/video0 --frames 2 --full --formats YUYV --out /tmp/recfull &&
+   [ "$(head -c 15 /tmp/recfull/frame_000001.pgm | sed -n 2p)" = "640 480" ]; then
+  echo "CHECK record --full: ok - YUYV luma, $(head -c 15 /tmp/recfull/frame_000001.pgm | sed -n 2p), $(wc -c < /tmp/recfull/frame_000001.pgm) bytes"
+else
+  echo "CHECK record --full: FAIL"; fail=$((fail + 1))
+fi
+# The recorded folder must be what lrnav replay reads as it is.
+if lrnav replay /tmp/rec >/tmp/replay.out 2>/tmp/replay.err; then
+  echo "CHECK replay of the recording: ok - $(wc -l < /tmp/replay.out) lines"
+elif grep -q "not available in this build" /tmp/replay.err; then
+  echo "NOTE replay of the recording: lrnav replay is not in this build yet"
+else
+  echo "CHECK replay of the recording: FAIL - $(head -3 /tmp/replay.err)"; fail=$((fail + 1))
+fi
 echo "=== stalled stream (vivid drops every buffer)"
 lrnav_v4l2_vm_check stall --device /dev/video0 --format YUYV || fail=$((fail + 1))
 echo "=== unload vivid mid-stream"
