@@ -3,6 +3,9 @@
 // writes driver messages to stderr.
 #pragma once
 
+#include <cstdio>
+#include <string>
+
 #include "drivers/v4l2/v4l2_camera.h"
 #include "firmware/args.h"
 #include "hal/log.h"
@@ -19,6 +22,13 @@ class StderrLog final : public hal::Log {
 void declare_camera_options(Args& a, const char* default_fps);
 // Reads them into cfg; prints a message naming the bad option and returns false on error.
 bool read_camera_options(const Args& a, const char* command, v4l2::V4l2Config& cfg);
+
+// lrnav camera's report of a probed camera (offer and choice); exit status 0 or 1.
+int print_camera_report(const v4l2::V4l2Camera& cam, FILE* out);
+// lrnav record's loop: starts cam, writes frames and frames.csv into the folder out (which
+// exists); exit status 0, or 1 when the camera fails or gives no frame for give_up_s.
+int record_frames(v4l2::V4l2Camera& cam, hal::Clock& clock, const std::string& out, long frames, int32_t timeout_ms,
+                  double give_up_s);
 
 // "GREY,YUYV,MJPG" -> request.formats. False (with the bad item in bad) when malformed.
 bool parse_format_list(const char* text, v4l2::FormatRequest& req, char* bad, int bad_size);

@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "drivers/v4l2/fourcc.h"
-#include "drivers/v4l2/jpeg_scale.h"
+#include "drivers/v4l2/mjpeg_decoder.h"
 #include "drivers/v4l2/kernel_v4l2_device.h"
 #include "drivers/v4l2/monotonic_clock.h"
 #include "firmware/camera_options.h"
@@ -15,18 +15,18 @@ namespace lrnav::fw {
 
 namespace {
 
-void print_rates(const v4l2::DeviceOffer& o, const v4l2::SizeOffer& s) {
+void print_rates(FILE* out, const v4l2::DeviceOffer& o, const v4l2::SizeOffer& s) {
   if (s.n_intervals == 0) {
-    std::printf("  (no frame rates listed)");
+    std::fprintf(out, "  (no frame rates listed)");
     return;
   }
-  std::printf(" ");
+  std::fprintf(out, " ");
   for (uint16_t i = 0; i < s.n_intervals; ++i) {
     const v4l2::Fraction f = o.intervals[s.first_interval + i];
     if (f.num == 0) continue;
-    std::printf("%s%.4g", i ? ", " : " ", static_cast<double>(f.den) / f.num);
+    std::fprintf(out, "%s%.4g", i ? ", " : " ", static_cast<double>(f.den) / f.num);
   }
-  std::printf(" fps");
+  std::fprintf(out, " fps");
 }
 
 }  // namespace
@@ -47,52 +47,55 @@ int cmd_camera(int argc, char** argv) {
   v4l2::MonotonicClock clock;
   auto cam = std::make_unique<v4l2::V4l2Camera>(dev, clock, log, *cfg);
   if (Status s = cam->probe(); !s.ok()) return 1;  // the driver logged why, naming the device
-  const v4l2::DeviceOffer& o = cam->offer();
-  std::printf("device:  %s\ndriver:  %s\ncard:    %s\nbus:     %s\ncaps:    0x%08x\n", cfg->device, o.driver, o.card,
+  return print_camera_report(*cam, stdout);
+}
+
+int print_camera_report(const v4l2::V4l2Camera& cam, FILE* out) {
+  const v4l2::V4l2Config* cfg = &cam.config();
+  const v4l2::DeviceOffer& o = cam.offer();
+  std::fprintf(out, "device:  %s\ndriver:  %s\ncard:    %s\nbus:     %s\ncaps:    0x%08x\n", cfg->device, o.driver, o.card,
               o.bus_info, o.capabilities);
-  std::printf("formats: %u\n", o.n_formats);
+  std::fprintf(out, "formats: %u\n", o.n_formats);
   for (uint16_t i = 0; i < o.n_formats; ++i) {
     const v4l2::FormatOffer& f = o.formats[i];
-    std::printf("  %s  %-28s%s%s  %s\n", v4l2::fourcc_name(f.fourcc).s, f.description,
+    std::fprintf(out, "  %s  %-28s%s%s  %s\n", v4l2::fourcc_name(f.fourcc).s, f.description,
                 (f.flags & V4L2_FMT_FLAG_COMPRESSED) ? " compressed" : "",
                 (f.flags & V4L2_FMT_FLAG_EMULATED) ? " emulated" : "",
                 v4l2::driver_supports(f.fourcc) ? "[usable by lrnav]" : "[not decoded by lrnav]");
     for (uint16_t k = 0; k < f.n_sizes; ++k) {
       const v4l2::SizeOffer& s = o.sizes[f.first_size + k];
       if (s.stepwise)
-        std::printf("      %ux%u to %ux%u step %ux%u", s.width, s.height, s.max_width, s.max_height, s.step_width,
+        std::fprintf(out, "      %ux%u to %ux%u step %ux%u", s.width, s.height, s.max_width, s.max_height, s.step_width,
                     s.step_height);
       else
-        std::printf("      %ux%u", s.width, s.height);
-      print_rates(o, s);
-      std::printf("\n");
+        std::fprintf(out, "      %ux%u", s.width, s.height);
+      print_rates(out, o, s);
+      std::fprintf(out, "\n");
     }
   }
-  if (o.truncated) std::printf("  (list truncated: the device offers more than lrnav keeps)\n");
+  if (o.truncated) std::fprintf(out, "  (list truncated: the device offers more than lrnav keeps)\n");
 
   Result<v4l2::FormatChoice> c = v4l2::choose_format(o, cfg->request);
   char prefs[64];
   v4l2::describe_preferences(cfg->request, prefs, sizeof prefs);
   if (!c.ok()) {
-    std::printf("choice:  none: nothing offered matches %s at >= %ux%u\n", prefs, cfg->request.min_width,
+    std::fprintf(out, "choice:  none: nothing offered matches %s at >= %ux%u\n", prefs, cfg->request.min_width,
                 cfg->request.min_height);
     return 1;
   }
-  std::printf("choice:  %s %ux%u", v4l2::fourcc_name(c->fourcc).s, c->width, c->height);
+  std::fprintf(out, "choice:  %s %ux%u", v4l2::fourcc_name(c->fourcc).s, c->width, c->height);
   if (c->interval.num != 0)
-    std::printf(" at %.4g fps", static_cast<double>(c->interval.den) / c->interval.num);
+    std::fprintf(out, " at %.4g fps", static_cast<double>(c->interval.den) / c->interval.num);
   else
-    std::printf(" at the device's rate");
+    std::fprintf(out, " at the device's rate");
   if (v4l2::is_jpeg(c->fourcc)) {
-    const v4l2::ScaleFactor factors[] = {{1, 1}, {7, 8}, {3, 4}, {5, 8}, {1, 2}, {3, 8}, {1, 4}, {1, 8}};
-    Result<v4l2::ScaleFactor> sc = v4l2::choose_jpeg_scale(factors, 8, static_cast<int>(c->width),
-                                                         static_cast<int>(c->height), NavFrame::kWidth,
-                                                         NavFrame::kHeight);
+    Result<v4l2::ScaleFactor> sc = v4l2::MjpegDecoder::scale_for(static_cast<int>(c->width), static_cast<int>(c->height),
+                                                                 NavFrame::kWidth, NavFrame::kHeight);
     if (sc.ok())
-      std::printf(", decoded at %d/%d scale (%dx%d)", sc->num, sc->den, v4l2::scaled(static_cast<int>(c->width), *sc),
+      std::fprintf(out, ", decoded at %d/%d scale (%dx%d)", sc->num, sc->den, v4l2::scaled(static_cast<int>(c->width), *sc),
                   v4l2::scaled(static_cast<int>(c->height), *sc));
   }
-  std::printf(" -> %dx%d frames (preferences %s, size %ux%u, %.4g fps)\n", NavFrame::kWidth, NavFrame::kHeight, prefs,
+  std::fprintf(out, " -> %dx%d frames (preferences %s, size %ux%u, %.4g fps)\n", NavFrame::kWidth, NavFrame::kHeight, prefs,
               cfg->request.width, cfg->request.height, cfg->request.fps);
   return 0;
 }

@@ -82,18 +82,25 @@ int cmd_record(int argc, char** argv) {
     std::fprintf(stderr, "lrnav record: option '--out': cannot create folder '%s': %s\n", out_c, std::strerror(errno));
     return 2;
   }
-  const bool full = a.has("--full");
-  cfg->keep_full = full;
+  cfg->keep_full = a.has("--full");
   cfg->stall_timeout_ms = static_cast<int32_t>(timeout_ms);
 
   StderrLog log;
   v4l2::KernelV4l2Device dev;
   v4l2::MonotonicClock clock;
   auto cam = std::make_unique<v4l2::V4l2Camera>(dev, clock, log, *cfg);
-  if (Status s = cam->start(); !s.ok()) return 1;  // the driver logged why, naming the device
-  const v4l2::StreamInfo& si = cam->stream();
+  return record_frames(*cam, clock, out, frames, static_cast<int32_t>(timeout_ms), give_up_s);
+}
+
+int record_frames(v4l2::V4l2Camera& cam, hal::Clock& clock, const std::string& out, long frames,
+                  int32_t timeout_ms, double give_up_s) {
+  const char* out_c = out.c_str();
+  const bool full = cam.config().keep_full;
+  const v4l2::V4l2Config& cfg = cam.config();
+  if (Status s = cam.start(); !s.ok()) return 1;  // the driver logged why, naming the device
+  const v4l2::StreamInfo& si = cam.stream();
   std::fprintf(stderr, "lrnav record: %s %ux%u from %s into %s\n", v4l2::fourcc_name(si.fourcc).s, si.width,
-               si.height, cfg->device, out_c);
+               si.height, cfg.device, out_c);
 
   FILE* csv = std::fopen((out + "/frames.csv").c_str(), "w");
   if (!csv) {
@@ -106,10 +113,10 @@ int cmd_record(int argc, char** argv) {
   long n = 0;
   int rc = 0;
   while (n < frames) {
-    Status s = cam->next_frame(*frame, static_cast<int32_t>(timeout_ms));
+    Status s = cam.next_frame(*frame, timeout_ms);
     if (!s.ok()) {
-      if (cam->status().state == hal::CameraState::failed) {
-        std::fprintf(stderr, "lrnav record: camera failed: %s\n", cam->last_error());
+      if (cam.status().state == hal::CameraState::failed) {
+        std::fprintf(stderr, "lrnav record: camera failed: %s\n", cam.last_error());
         rc = 1;
         break;
       }
@@ -125,7 +132,7 @@ int cmd_record(int argc, char** argv) {
     if (n == 0) t0 = frame->t_us;
     char name[32];
     std::snprintf(name, sizeof name, "frame_%06ld.pgm", n);
-    const GreyView v = full ? cam->full_image()
+    const GreyView v = full ? cam.full_image()
                             : GreyView{frame->frame.px.data(), NavFrame::kWidth, NavFrame::kHeight, NavFrame::kWidth, 1};
     if (!v.valid() || !write_pgm(out + "/" + name, v)) {
       std::fprintf(stderr, "lrnav record: cannot write '%s/%s': %s\n", out_c, name, std::strerror(errno));
@@ -136,8 +143,8 @@ int cmd_record(int argc, char** argv) {
     ++n;
   }
   if (std::fclose(csv) != 0) rc = rc ? rc : 1;
-  const hal::CameraStatus st = cam->status();
-  cam->stop();
+  const hal::CameraStatus st = cam.status();
+  cam.stop();
   std::fprintf(stderr, "lrnav record: %ld frames written (%u stalls, %u corrupt, %u restarts)\n", n, st.stalls,
                st.corrupt, st.restarts);
   return rc;

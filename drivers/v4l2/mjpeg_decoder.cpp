@@ -42,6 +42,20 @@ void MjpegDecoder::release() {
   handle_ = nullptr;
 }
 
+Result<ScaleFactor> MjpegDecoder::scale_for(int width, int height, int min_width, int min_height) {
+  int n = 0;
+  const tjscalingfactor* tf = tjGetScalingFactors(&n);
+  std::array<ScaleFactor, 32> factors{};
+  if (tf == nullptr || n <= 0) n = 0;
+  if (n > static_cast<int>(factors.size())) n = static_cast<int>(factors.size());
+  for (int i = 0; i < n; ++i) factors[static_cast<size_t>(i)] = {tf[i].num, tf[i].denom};
+  if (n == 0) {
+    factors[0] = {1, 1};
+    n = 1;
+  }
+  return choose_jpeg_scale(factors.data(), n, width, height, min_width, min_height);
+}
+
 Status MjpegDecoder::configure(int width, int height, int min_width, int min_height, bool full) {
   if (width <= 0 || height <= 0) return Errc::invalid_argument;
   if (handle_ == nullptr) {
@@ -53,17 +67,7 @@ Status MjpegDecoder::configure(int width, int height, int min_width, int min_hei
   }
   ScaleFactor chosen{1, 1};
   if (!full) {
-    int n = 0;
-    const tjscalingfactor* tf = tjGetScalingFactors(&n);
-    std::array<ScaleFactor, 32> factors{};
-    if (tf == nullptr || n <= 0) n = 0;
-    if (n > static_cast<int>(factors.size())) n = static_cast<int>(factors.size());
-    for (int i = 0; i < n; ++i) factors[static_cast<size_t>(i)] = {tf[i].num, tf[i].denom};
-    if (n == 0) {
-      factors[0] = {1, 1};
-      n = 1;
-    }
-    Result<ScaleFactor> r = choose_jpeg_scale(factors.data(), n, width, height, min_width, min_height);
+    Result<ScaleFactor> r = scale_for(width, height, min_width, min_height);
     if (!r.ok()) return r.status();
     chosen = *r;
   }

@@ -31,6 +31,9 @@ class MjpegDecoder {
   // Decodes one frame; out views the internal buffer until the next decode.
   Status decode(const uint8_t* jpeg, size_t size, GreyView& out);
 
+  // The scale configure() would use for width x height with TurboJPEG's own factors.
+  static Result<ScaleFactor> scale_for(int width, int height, int min_width, int min_height);
+
   [[nodiscard]] ScaleFactor scale() const { return scale_; }
   [[nodiscard]] int out_width() const { return out_w_; }
   [[nodiscard]] int out_height() const { return out_h_; }

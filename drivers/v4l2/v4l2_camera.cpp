@@ -108,6 +108,11 @@ Status V4l2Camera::probe() {
 
 Status V4l2Camera::configure_format() {
   Result<FormatChoice> choice = choose_format(offer_, cfg_.request);
+  if (choice.status().code == Errc::invalid_argument) {
+    fail_message(hal::LogLevel::error, "%s: invalid format request (%d formats, %ux%u, %.3g fps)", cfg_.device,
+                 cfg_.request.n_formats, cfg_.request.width, cfg_.request.height, cfg_.request.fps);
+    return choice.status();
+  }
   if (!choice.ok()) {
     char prefs[64];
     describe_preferences(cfg_.request, prefs, sizeof prefs);
@@ -115,7 +120,7 @@ Status V4l2Camera::configure_format() {
     describe_formats(offer_, offered, sizeof offered, 3);
     fail_message(hal::LogLevel::error, "%s ('%s'): no acceptable format: the driver takes %s at >= %ux%u; the device offers: %s",
                  cfg_.device, offer_.card, prefs, cfg_.request.min_width, cfg_.request.min_height, offered);
-    return choice.status().code == Errc::invalid_argument ? choice.status() : Status{Errc::not_supported, 0};
+    return Status{Errc::not_supported, 0};
   }
   v4l2_format fmt{};
   fmt.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;

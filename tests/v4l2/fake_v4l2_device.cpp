@@ -231,17 +231,18 @@ Status FakeV4l2Device::stream_off() {
   return {};
 }
 
-Status FakeV4l2Device::wait_readable(int32_t) {
+Status FakeV4l2Device::wait_readable(int32_t timeout_ms) {
   if (Status s = check(); !s.ok()) {
     if (s.code == Errc::no_device) return Status{Errc::disconnected, 0};  // POLLERR|POLLHUP
     return s;
   }
-  if (stalls > 0) {
-    --stalls;
+  const bool silent = stalls > 0 || (streaming && queued_.empty());
+  if (silent) {
+    if (stalls > 0) --stalls;
+    if (clock != nullptr) clock->advance_us(static_cast<int64_t>(timeout_ms) * 1000);
     return Status{Errc::timeout, 0};
   }
   if (!streaming) return Status{Errc::disconnected, 0};
-  if (queued_.empty()) return Status{Errc::timeout, 0};
   return {};
 }
 

@@ -11,6 +11,7 @@
 
 #include "drivers/v4l2/device_offer.h"
 #include "drivers/v4l2/v4l2_device.h"
+#include "hal/clock.h"
 
 namespace lrnav::v4l2::testing {
 
@@ -38,6 +39,7 @@ class FakeV4l2Device final : public V4l2Device {
   // --- faults ---
   bool present = true;             // false: open() -> ENOENT, any call on an open fd -> ENODEV
   int stalls = 0;                  // the next N wait_readable() calls time out
+  hal::ManualClock* clock = nullptr;  // if set, a wait that times out moves it by the timeout
   std::deque<bool> error_flags;    // per dequeued frame: set V4L2_BUF_FLAG_ERROR
 
   // --- what happened ---

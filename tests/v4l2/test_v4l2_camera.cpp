@@ -152,7 +152,10 @@ TEST(V4l2Camera, StallIsReportedAtOnceAndTheStreamRestarted) {
   hal::CapturedFrame f;
   ASSERT_TRUE(cam.next_frame(f, 200).ok());
   r.dev.stalls = 1;
+  r.dev.clock = &r.clock;
+  const int64_t t0 = r.clock.now_us();
   EXPECT_EQ(cam.next_frame(f, -1).code, Errc::timeout);  // -1: the configured 200 ms
+  EXPECT_EQ(r.clock.now_us() - t0, 200'000);             // reported when the wait ends, not later
   EXPECT_EQ(cam.status().state, hal::CameraState::stalled);
   EXPECT_EQ(cam.status().stalls, 1u);
   EXPECT_EQ(r.dev.stream_offs, 0);  // reported first; the restart comes on the next call
