@@ -56,7 +56,7 @@ void V4l2Camera::close_device() {
     streaming_ = false;
   }
   if (dev_.is_open() && stream_.n_buffers > 0) {
-    // Release the kernel's buffers (after the mappings are gone, in close()).
+    // Unmap first, then give the kernel's buffers back (REQBUFS 0) before closing.
     dev_.unmap_buffers();
     v4l2_requestbuffers req{};
     req.count = 0;
@@ -366,13 +366,15 @@ Status V4l2Camera::requeue(uint32_t index) {
   return dev_.queue_buffer(b);
 }
 
-Status V4l2Camera::wait_and_dequeue(int64_t deadline_us, int32_t timeout_ms, v4l2_buffer& b) {
+Status V4l2Camera::wait_and_dequeue(int64_t deadline_us, int32_t timeout_ms, bool just_reopened, v4l2_buffer& b) {
   // Bounded: spurious wake-ups (EAGAIN after POLLIN) are retried until the deadline.
   for (uint32_t pass = 0; pass < 64; ++pass) {
     const int64_t left_us = deadline_us - clock_.now_us();
     const int32_t left_ms = left_us > 0 ? static_cast<int32_t>((left_us + 999) / 1000) : 0;
     const Status w = dev_.wait_readable(left_ms);
     if (w.code == Errc::timeout) {
+      // Reopened late in this call's wait: the new stream has not had its time yet.
+      if (just_reopened) return Status{Errc::timeout, 0};
       ++status_.stalls;
       ++counters_.consecutive_stalls;
       status_.last_errno = 0;
@@ -458,11 +460,13 @@ Status V4l2Camera::consume(const v4l2_buffer& b, hal::CapturedFrame& out) {
 Status V4l2Camera::next_frame(hal::CapturedFrame& out, int32_t timeout_ms) {
   if (timeout_ms < 0) timeout_ms = cfg_.stall_timeout_ms;
   const int64_t deadline = clock_.now_us() + static_cast<int64_t>(timeout_ms) * 1000;
+  bool just_reopened = false;
   switch (status_.state) {
     case hal::CameraState::closed: return Errc::bad_state;
     case hal::CameraState::failed: return last_failure_;
     case hal::CameraState::lost:
       if (Status s = recover_lost(deadline); !s.ok()) return s;
+      just_reopened = true;
       break;
     case hal::CameraState::stalled:
       if (Status s = restart_stream(); !s.ok()) return s;
@@ -472,7 +476,7 @@ Status V4l2Camera::next_frame(hal::CapturedFrame& out, int32_t timeout_ms) {
   // Bounded: each pass consumes one buffer; corrupt ones are skipped until the deadline.
   for (uint32_t pass = 0; pass < 4 * kMaxBuffers + 4; ++pass) {
     v4l2_buffer b{};
-    if (Status s = wait_and_dequeue(deadline, timeout_ms, b); !s.ok()) return s;
+    if (Status s = wait_and_dequeue(deadline, timeout_ms, just_reopened, b); !s.ok()) return s;
     const Status x = consume(b, out);
     if (x.code != Errc::corrupt) return x;
   }

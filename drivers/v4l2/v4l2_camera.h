@@ -103,7 +103,7 @@ class V4l2Camera final : public hal::Camera {
   void set_state(hal::CameraState s);
   void fail_message(hal::LogLevel level, const char* fmt, ...) __attribute__((format(printf, 3, 4)));
   Status requeue(uint32_t index);
-  Status wait_and_dequeue(int64_t deadline_us, int32_t timeout_ms, v4l2_buffer& b);
+  Status wait_and_dequeue(int64_t deadline_us, int32_t timeout_ms, bool just_reopened, v4l2_buffer& b);
   Status consume(const v4l2_buffer& b, hal::CapturedFrame& out);
 
   V4l2Device& dev_;

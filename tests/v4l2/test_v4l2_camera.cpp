@@ -230,6 +230,22 @@ TEST(V4l2Camera, LostDeviceIsReopenedWithBackoff) {
   EXPECT_TRUE(r.log.contains("device back"));
 }
 
+TEST(V4l2Camera, NoFrameRightAfterAReopenIsNotAStall) {
+  Rig r;
+  V4l2Camera& cam = r.make();
+  ASSERT_TRUE(cam.start().ok());
+  hal::CapturedFrame f;
+  r.dev.unplug();
+  ASSERT_EQ(cam.next_frame(f, 200).code, Errc::no_device);
+  r.dev.plug();
+  r.dev.stalls = 1;  // the reopened stream is slow to deliver its first frame
+  EXPECT_EQ(cam.next_frame(f, 200).code, Errc::timeout);
+  EXPECT_EQ(cam.status().state, hal::CameraState::streaming);
+  EXPECT_EQ(cam.status().stalls, 0u);
+  EXPECT_EQ(cam.counters().reopens, 1u);
+  EXPECT_TRUE(cam.next_frame(f, 200).ok());
+}
+
 TEST(V4l2Camera, BackoffDoublesUpToTheCap) {
   Backoff b(100'000, 1'000'000);
   EXPECT_EQ(b.next_delay_us(), 100'000);
