@@ -108,6 +108,8 @@ def main():
     ap.add_argument("--width", type=int, default=1040)
     ap.add_argument("--min-plots", type=int, default=1)
     ap.add_argument("--min-frames", type=int, default=0)
+    ap.add_argument("--scale", type=float, default=1.0, help="screenshot scale (0.5 = half size)")
+    ap.add_argument("--max-height", type=int, default=16000, help="screenshot at most this many CSS pixels")
     ap.add_argument("--parts", type=int, default=0, help="also save the page in slices this tall (for a person)")
     ap.add_argument("--expect-notes", action="store_true", help="the page must show a notes box")
     a = ap.parse_args()
@@ -178,9 +180,10 @@ def main():
             failures.append("inline image does not decode: " + d.get("err", ""))
         if a.expect_notes and not m["notes"]:
             failures.append("the page shows no notes box, but the input was damaged")
-        h = max(100, min(int(m["height"]), 16000))
+        h = max(100, min(int(m["height"]), a.max_height))
         shot = cdp.send("Page.captureScreenshot", {"format": "png", "captureBeyondViewport": True,
-                                                   "clip": {"x": 0, "y": 0, "width": a.width, "height": h, "scale": 1}},
+                                                   "clip": {"x": 0, "y": 0, "width": a.width, "height": h,
+                                                            "scale": a.scale}},
                         session=sid, timeout=60)
         with open(a.screenshot, "wb") as fh:
             fh.write(base64.b64decode(shot["data"]))

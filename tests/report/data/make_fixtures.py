@@ -128,7 +128,7 @@ def sim(path, rnd):
         x += v * dt * math.sin(math.radians(yaw))
         z += v * dt * math.cos(math.radians(yaw))
         collision = 1 if state == "recover" and age < 0.3 else 0
-        heading = yaw - (0.0, 90.0, 270.0)[leg] + rnd.gauss(0, 0.5)
+        heading = yaw - 90.0 * round(yaw / 90.0) + rnd.gauss(0, 0.5)
         end = (20.0 - z, 15.0 - x, x + 1.0)[leg]
         rows.append(f"{t:.3f},{x:.3f},{z:.3f},{yaw:.2f},{v:.3f},{w:.2f},{state},{heading:.2f},{end:.2f},{collision},"
                     f"{reason if state != prev else ''}")
