@@ -280,9 +280,15 @@ std::string section_replay(const ReplayLog& r, size_t index, const Options& opt,
 
   // Gated frames shaded in the heading and distance plots.
   std::vector<Span> gated;
-  for (size_t i = 0; i < c.n; ++i)
-    if (gate_label(c, i) != "processed") gated.push_back({j.frame[i] - 0.5, j.frame[i] + 0.5,
-                                                          gate_label(c, i) == "invalid frame" ? "#d62728" : "#999"});
+  for (size_t i = 0; i < c.n; ++i) {
+    const std::string g = gate_label(c, i);
+    if (g == "processed") continue;
+    const std::string colour = g == "invalid frame" ? "#d62728" : "#999";
+    if (!gated.empty() && gated.back().colour == colour && std::fabs(gated.back().x1 - (j.frame[i] - 0.5)) < 1e-9)
+      gated.back().x1 = j.frame[i] + 0.5;
+    else
+      gated.push_back({j.frame[i] - 0.5, j.frame[i] + 0.5, colour});
+  }
 
   Plot h;
   h.id = id + "-heading";

@@ -287,14 +287,62 @@ std::string render_timeline(const std::string& id, const std::string& title, con
   }
   widen(lo, hi);
   Axis ax{lo, hi, static_cast<double>(kLeft), static_cast<double>(width - kRight)};
+  // More bands than pixels: each pixel column is a stacked bar of the share of its time
+  // under each label, so a gate that skips one frame in four still shows as a quarter.
   std::string s = svg_open(id, width, height);
   s += "<title>" + xml_escape(title) + "</title>";
   s += text_el(kLeft, 16, title, "start", " font-weight=\"bold\" font-size=\"13\"");
-  for (const Segment& g : segs) {
-    const double a = ax.map(g.t0), b = ax.map(g.t1);
-    s += "<rect x=\"" + fmt(a, 6) + "\" y=\"" + std::to_string(band_y) + "\" width=\"" + fmt(std::max(0.6, b - a), 6) +
-         "\" height=\"" + std::to_string(band_h) + "\" fill=\"" + colour_of(g.label) + "\"><title>" +
-         xml_escape(g.label + " " + fmt(g.t0) + "–" + fmt(g.t1)) + "</title></rect>";
+  const int cols = width - kLeft - kRight;
+  if (segs.size() > static_cast<size_t>(2 * cols)) {
+    s += text_el(width - kRight, 16, "(" + std::to_string(segs.size()) + " spans: each pixel column shows their shares)",
+                 "end", " fill=\"#555\"");
+    std::vector<std::vector<double>> cover(static_cast<size_t>(cols), std::vector<double>(order.size(), 0.0));
+    const double per = (hi - lo) / cols;
+    for (const Segment& g : segs) {
+      const size_t li = static_cast<size_t>(std::find(order.begin(), order.end(), g.label) - order.begin());
+      const int c0 = std::clamp(static_cast<int>((g.t0 - lo) / per), 0, cols - 1);
+      const int c1 = std::clamp(static_cast<int>((g.t1 - lo) / per), 0, cols - 1);
+      for (int c = c0; c <= c1; ++c) {
+        const double a0 = std::max(g.t0, lo + c * per), b0 = std::min(g.t1, lo + (c + 1) * per);
+        if (b0 > a0) cover[static_cast<size_t>(c)][li] += b0 - a0;
+      }
+    }
+    // Heights in whole pixels; runs of equal columns become one rect per label.
+    std::vector<std::vector<int>> hpx(static_cast<size_t>(cols), std::vector<int>(order.size(), 0));
+    for (size_t c = 0; c < hpx.size(); ++c) {
+      double tot = 0;
+      for (double v : cover[c]) tot += v;
+      if (tot <= 0) continue;
+      int used = 0;
+      for (size_t l = 0; l < order.size(); ++l) {
+        hpx[c][l] = static_cast<int>(std::lround(band_h * cover[c][l] / tot));
+        used += hpx[c][l];
+      }
+      if (used != band_h) {  // rounding: give the difference to the largest share
+        const size_t big = static_cast<size_t>(std::max_element(cover[c].begin(), cover[c].end()) - cover[c].begin());
+        hpx[c][big] += band_h - used;
+      }
+    }
+    for (size_t c = 0; c < hpx.size();) {
+      size_t e = c + 1;
+      while (e < hpx.size() && hpx[e] == hpx[c]) ++e;
+      int y = band_y;
+      for (size_t l = 0; l < order.size(); ++l) {
+        if (hpx[c][l] <= 0) continue;
+        s += "<rect x=\"" + std::to_string(kLeft + static_cast<int>(c)) + "\" y=\"" + std::to_string(y) +
+             "\" width=\"" + std::to_string(e - c) + "\" height=\"" + std::to_string(hpx[c][l]) + "\" fill=\"" +
+             colour_of(order[l]) + "\"/>";
+        y += hpx[c][l];
+      }
+      c = e;
+    }
+  } else {
+    for (const Segment& g : segs) {
+      const double a0 = ax.map(g.t0), b0 = ax.map(g.t1);
+      s += "<rect x=\"" + fmt(a0, 6) + "\" y=\"" + std::to_string(band_y) + "\" width=\"" +
+           fmt(std::max(0.6, b0 - a0), 6) + "\" height=\"" + std::to_string(band_h) + "\" fill=\"" + colour_of(g.label) +
+           "\"><title>" + xml_escape(g.label + " " + fmt(g.t0) + "–" + fmt(g.t1)) + "</title></rect>";
+    }
   }
   for (const Mark& m : marks) {
     const double x = ax.map(m.t);
@@ -415,20 +463,23 @@ std::string render_map(const std::string& id, const std::string& title, const st
        "\" y2=\"" + fmt(mz(zlo) - 8) + "\" stroke=\"" + (corridors.empty() ? "#000" : "#ff0") +
        "\" stroke-width=\"3\"/>" +
        text_el(mx(xlo) + 8, mz(zlo) - 14, fmt(bar) + " m", "start", corridors.empty() ? "" : " fill=\"#ff0\"");
+  // Points closer than half a pixel to the last one drawn add nothing: a 30-minute log
+  // of 54 000 ticks becomes a few thousand path points without changing its shape.
   std::string d;
   bool pen = false;
-  std::vector<double> tx, tz;
-  Axis ax{xlo, xhi, 0, avail_w};
-  thin(x, z, ax, tx, tz);
-  // Thinning by x alone would distort a path; keep every point unless it is huge.
-  const std::vector<double>& px = x.size() > 40000 ? tx : x;
-  const std::vector<double>& pz = x.size() > 40000 ? tz : z;
-  for (size_t i = 0; i < std::min(px.size(), pz.size()); ++i) {
-    if (!std::isfinite(px[i]) || !std::isfinite(pz[i])) {
+  double last_x = 0, last_z = 0;
+  const size_t n = std::min(x.size(), z.size());
+  for (size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(x[i]) || !std::isfinite(z[i])) {
       pen = false;
       continue;
     }
-    d += (pen ? "L" : "M") + fmt(mx(px[i]), 6) + " " + fmt(mz(pz[i]), 6);
+    const double px = mx(x[i]), pz = mz(z[i]);
+    const bool last_point = i + 1 == n;
+    if (pen && !last_point && std::hypot(px - last_x, pz - last_z) < 0.5) continue;
+    d += (pen ? "L" : "M") + fmt(px, 6) + " " + fmt(pz, 6);
+    last_x = px;
+    last_z = pz;
     pen = true;
   }
   if (!d.empty())

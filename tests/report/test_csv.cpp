@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <random>
+#include <unistd.h>
 
 #include "firmware/report/csv.h"
 #include "firmware/report/logs.h"
@@ -153,6 +156,38 @@ TEST(ReportLogs, UnreadableAndUnknownFilesGiveNotesNotCrashes) {
   EXPECT_TRUE(has_note(n, 5, "world file")) << all_notes(n);
   EXPECT_FALSE(load_log(LRNAV_REPORT_DATA, in, n));
   EXPECT_TRUE(has_note(n, 0, "directory")) << all_notes(n);
+}
+
+// Whatever the bytes, loading gives logs or notes, never a crash (run under the sanitizer
+// presets too).
+TEST(ReportLogs, RandomAndTruncatedInputNeverCrashes) {
+  const std::string path = "/tmp/lrnav-report-fuzz-" + std::to_string(::getpid());
+  std::mt19937 rng(9);
+  const std::string replay_head = "frame,file,valid,gated,heading_deg,col_entropy\n0,a.pgm,1,0,1.5,15\n";
+  const std::string seeds[] = {replay_head, "LRNAVFR1", "{\"cpu\": [", "[[corridor]]\nx0 = ", "seq,t_s,kind\n1,0,tick\n",
+                               std::string(70000, 'x') + "\n1,2\n"};
+  for (int round = 0; round < 300; ++round) {
+    std::string bytes = seeds[static_cast<size_t>(round) % (sizeof seeds / sizeof seeds[0])];
+    const size_t extra = rng() % 400;
+    for (size_t i = 0; i < extra; ++i) {
+      const auto r = static_cast<uint32_t>(rng());
+      bytes.push_back(r % 3 == 0 ? ",\n0123456789.-e\"{}[]:"[r % 22] : static_cast<char>(r & 0xFF));
+    }
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    std::fwrite(bytes.data(), 1, bytes.size(), f);
+    std::fclose(f);
+    Notes n;
+    Inputs in;
+    const bool ok = load_log(path, in, n);
+    if (!ok) {
+      EXPECT_FALSE(n.empty()) << "round " << round << ": nothing read and no note";
+    }
+    for (const ReplayLog& r : in.replays)
+      for (const auto& [k, v] : r.c.num)
+        for (double x : v) EXPECT_FALSE(std::isinf(x)) << k;
+  }
+  std::remove(path.c_str());
 }
 
 }  // namespace

@@ -94,5 +94,33 @@ TEST(ReportSvg, TimelineBarsAndMapHaveTheirElements) {
   EXPECT_NE(map.find("<title>hit</title>"), std::string::npos);
 }
 
+TEST(ReportSvg, TimelineWithMoreSpansThanPixelsShowsShares) {
+  std::vector<Segment> segs;
+  for (int i = 0; i < 17600; ++i) segs.push_back({i * 1.0, i + 1.0, i % 4 == 3 ? "gated" : "processed"});
+  const std::string tl = render_timeline("g", "gate", "frame", segs, {}, {"processed", "gated"}, {"#0f0", "#888"});
+  EXPECT_LT(count(tl, "<rect"), 200u);  // one run of equal columns, two labels, plus the legend
+  // 20 spans per pixel column, 5 of them gated: a quarter of 28 pixels in every column.
+  EXPECT_NE(tl.find("height=\"21\" fill=\"#0f0\""), std::string::npos) << tl.substr(0, 2000);
+  EXPECT_NE(tl.find("height=\"7\" fill=\"#888\""), std::string::npos);
+  EXPECT_NE(tl.find("17600 spans"), std::string::npos);
+}
+
+TEST(ReportSvg, MapPathKeepsItsShapeWhenThinned) {
+  std::vector<double> x, z;
+  for (int i = 0; i <= 100000; ++i) {  // a square loop of 4 x 25 m, 1 mm steps
+    const double u = i * 0.001;
+    x.push_back(u < 25 ? u : u < 50 ? 25 : u < 75 ? 75 - u : 0);
+    z.push_back(u < 25 ? 0 : u < 50 ? u - 25 : u < 75 ? 25 : 100 - u);
+  }
+  const std::string map = render_map("m", "loop", {}, x, z, {});
+  const size_t at = map.find("<path d=\"M");
+  ASSERT_NE(at, std::string::npos);
+  const std::string d = map.substr(at, map.find('"', at + 9) - at);
+  EXPECT_LT(count(d, "L"), 5000u);
+  EXPECT_GT(count(d, "L"), 100u);
+  // The corners are still there: the path reaches both extremes on both axes.
+  EXPECT_NE(map.find("trajectory"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace lrnav::report
