@@ -20,12 +20,19 @@ namespace {
 
 using report::Notes;
 
-// The frames folder of a replay log: --frames, else the folder of the `file` column's paths.
+// The frames folder of a replay log: --frames, else the folder of the `file` column's paths,
+// else the log's own folder when the file column's names are there.
 std::string frames_dir_of(const report::ReplayLog& r, const char* given) {
   if (given) return given;
   for (size_t i = 0; i < r.c.n; ++i) {
     const std::string f = r.c.str("file", i);
-    if (f.find('/') == std::string::npos) continue;
+    if (f.empty()) continue;
+    if (f.find('/') == std::string::npos) {
+      // Plain names: the frames may sit beside the log.
+      const std::string beside = report::dir_name(r.c.file);
+      if (report::is_file(beside + "/" + f)) return beside;
+      break;
+    }
     const std::string d = report::dir_name(f);
     if (report::is_dir(d)) return d;
     if (f[0] != '/') {

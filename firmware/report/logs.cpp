@@ -158,7 +158,10 @@ const char* kind_name(LogKind k) {
 
 LogKind classify_header(const std::vector<std::string>& h) {
   if (has_all(h, {"seq", "t_s", "kind"})) return LogKind::flight;
-  if (has_all(h, {"frame", "heading_deg"})) return LogKind::replay;
+  if (has_all(h, {"frame"}))
+    for (const char* c : {"heading_deg", "heading_raw_deg", "col_entropy", "col_symmetry", "col_phase", "col_vp",
+                          "col_lights", "dist_ttc_m", "proc_us"})
+      if (has_all(h, {c})) return LogKind::replay;
   if (has_all(h, {"t_s", "x_m", "z_m", "state"})) return LogKind::sim;
   if (has_all(h, {"frame", "yaw_deg"})) return LogKind::truth;
   return LogKind::unknown;

@@ -90,7 +90,16 @@ std::string render_page(const Inputs& in, const Options& opt, Notes& notes) {
        kStyle + "</style></head><body>\n";
   s += "<h1>" + esc(opt.title) + "</h1>\n<p class=\"ok\">Read:<br>";
   for (const std::string& r : in.read_ok) s += esc(r) + "<br>";
-  s += "</p>\n";
+  s += "</p>\n<p class=\"ok\">Sections: ";
+  std::string nav;
+  auto link = [&](const std::string& id, const std::string& text) {
+    nav += (nav.empty() ? "" : " · ") + std::string("<a href=\"#") + id + "\">" + esc(text) + "</a>";
+  };
+  for (size_t i = 0; i < in.replays.size(); ++i) link("replay" + std::to_string(i), "replay " + in.replays[i].c.file);
+  for (size_t i = 0; i < in.sims.size(); ++i) link("sim" + std::to_string(i), "sim " + in.sims[i].c.file);
+  for (size_t i = 0; i < in.flights.size(); ++i) link("flight" + std::to_string(i), "flight recorder " + in.flights[i].file);
+  if (body.find("<section id=\"cpu\">") != std::string::npos) link("cpu", "CPU per task");
+  s += nav + "</p>\n";
   if (!notes.empty()) {
     s += "<div class=\"notes\" id=\"notes\"><b>Could not read everything (" + std::to_string(notes.all().size()) +
          " notes):</b><ul>";

@@ -105,6 +105,7 @@ TEST(ReportLogs, ClassifiesEachLogKindByItsHeader) {
   EXPECT_EQ(classify_header({"t_s", "x_m", "z_m", "yaw_deg", "v_mps", "w_dps", "state"}), LogKind::sim);
   EXPECT_EQ(classify_header({"seq", "t_s", "kind", "state"}), LogKind::flight);
   EXPECT_EQ(classify_header({"frame", "x_m", "z_m", "yaw_deg", "dist_to_end_m"}), LogKind::truth);
+  EXPECT_EQ(classify_header({"frame", "file", "col_entropy", "proc_us"}), LogKind::replay);  // no heading column
   EXPECT_EQ(classify_header({"a", "b"}), LogKind::unknown);
 }
 

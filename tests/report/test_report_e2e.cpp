@@ -26,6 +26,8 @@ void expect_self_contained(const std::string& html) {
   EXPECT_EQ(html.find("<link"), std::string::npos);
   EXPECT_EQ(html.find("url("), std::string::npos);
   EXPECT_EQ(html.find("href=\"http"), std::string::npos);
+  for (size_t p = html.find("<a href=\""); p != std::string::npos; p = html.find("<a href=\"", p + 1))
+    EXPECT_EQ(html[p + 9], '#') << "only links inside the page";
   EXPECT_EQ(count(html, "http://") + count(html, "https://"), count(html, "xmlns=\"http://www.w3.org/2000/svg\""));
   EXPECT_NE(html.find("Content-Security-Policy\" content=\"default-src 'none'"), std::string::npos);
   EXPECT_EQ(html.find(">nan<"), std::string::npos);
@@ -166,6 +168,20 @@ TEST(ReportCommand, TruncatedAndMixedLogsStillGiveAPageWithNotes) {
   EXPECT_NE(html.find("id=\"sim0-map\""), std::string::npos);
   // The same notes on stderr.
   EXPECT_NE(r.out.find("note: " + kData + "/bad_mixed.csv:14:"), std::string::npos) << r.out;
+}
+
+TEST(ReportCommand, FramesAndTruthBesideTheLogAreFound) {
+  TempDir d("e2e-beside");
+  test::write_corridor_frames(d.path(), 60);
+  test::write_text(d / "truth.csv", read_text(kData + "/truth.csv"));
+  test::write_text(d / "replay.csv", read_text(kData + "/replay.csv"));
+  const std::string out = d / "r.html";
+  const test::RunResult r = test::lrnav("report " + (d / "replay.csv") + " -o " + out);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string html = read_text(out);
+  EXPECT_NE(html.find("frames from " + d.path()), std::string::npos);
+  EXPECT_NE(html.find("truth from " + (d / "truth.csv")), std::string::npos);
+  EXPECT_EQ(count(html, "<svg class=\"frame\""), 6u);
 }
 
 TEST(ReportCommand, NothingReadableExitsTwoWithoutAPage) {
