@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "firmware/report/page.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "firmware/report/svg.h"
@@ -103,8 +104,17 @@ std::string render_page(const Inputs& in, const Options& opt, Notes& notes) {
   if (!notes.empty()) {
     s += "<div class=\"notes\" id=\"notes\"><b>Could not read everything (" + std::to_string(notes.all().size()) +
          " notes):</b><ul>";
+    // Grouped by file (in the order the files were read), then by line.
+    std::vector<Note> sorted = notes.all();
+    std::vector<std::string> files;
+    for (const Note& n : sorted)
+      if (std::find(files.begin(), files.end(), n.file) == files.end()) files.push_back(n.file);
+    std::stable_sort(sorted.begin(), sorted.end(), [&](const Note& a, const Note& b) {
+      const auto fa = std::find(files.begin(), files.end(), a.file), fb = std::find(files.begin(), files.end(), b.file);
+      return fa != fb ? fa < fb : a.line < b.line;
+    });
     size_t shown = 0;
-    for (const Note& n : notes.all()) {
+    for (const Note& n : sorted) {
       if (++shown > 200) break;
       s += "<li>" + esc(n.file) + (n.line > 0 ? ":" + std::to_string(n.line) : std::string()) + ": " + esc(n.what) +
            "</li>";
