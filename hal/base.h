@@ -59,6 +59,13 @@ struct BaseStatus {
   int64_t last_rx_us = 0;       // controller clock time of the last valid packet
 };
 
+// What the base says it is (Pioneer: the SYNC2 reply's name, class and subclass strings).
+struct BaseInfo {
+  std::array<char, 32> name{};
+  std::array<char, 32> robot_class{};
+  std::array<char, 32> subclass{};
+};
+
 class Base {
  public:
   virtual ~Base() = default;
@@ -75,6 +82,8 @@ class Base {
   virtual int sonar_count() const { return 0; }
   virtual SonarReading sonar(int /*index*/) const { return {}; }
   virtual SonarPose sonar_pose(int /*index*/) const { return {}; }
+  // Identity reported by the base once connected; empty strings when it reports none.
+  virtual BaseInfo info() const { return {}; }
 };
 
 }  // namespace lrnav::hal
