@@ -187,7 +187,7 @@ void SimController::on_command(const uint8_t* p, size_t n, int64_t now) {
       break;
     case static_cast<uint8_t>(Cmd::enable):
       ++counters_.enables;
-      motors_ = c.has_int && c.value != 0;
+      motors_ = c.has_int && c.value != 0 && !faults_.estop;
       if (!motors_) target_v_ = target_w_ = 0.0;
       break;
     case static_cast<uint8_t>(Cmd::seta):

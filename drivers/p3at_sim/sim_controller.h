@@ -43,6 +43,7 @@ const char* sim_link_state_name(SimLinkState s);
 struct SimFaults {
   bool silent = false;            // emit nothing (input still processed)
   bool deaf = false;              // ignore all input
+  bool estop = false;             // e-stop pressed: ENABLE 1 is refused, motors stay off
   double drop_byte_prob = 0.0;    // drop one random byte of a packet
   double corrupt_prob = 0.0;      // flip the checksum of a packet
   double garbage_prob = 0.0;      // put 1-20 random bytes before a packet

@@ -1,0 +1,1 @@
+lrnav_add_gtest(lrnav_config_tests SOURCES test_config.cpp test_base_factory.cpp LIBS lrnav_firmware lrnav_test_paths)
