@@ -1,10 +1,9 @@
 // SPDX-License-Identifier: MIT
-// Debian builds libtomlplusplus with exceptions; the no-exceptions API is compiled here,
-// header-only (its own ABI namespace, so it cannot clash with the shared library).
+// toml++ in its no-exceptions mode, header-only (the top-level CMakeLists.txt sets both on
+// PkgConfig::TOMLPP: Debian's shared library is built with exceptions).
+#ifndef TOML_EXCEPTIONS
 #define TOML_EXCEPTIONS 0
-#undef TOML_HEADER_ONLY
-#undef TOML_SHARED_LIB
-#define TOML_HEADER_ONLY 1
+#endif
 #include "firmware/config.h"
 
 #include <toml++/toml.h>
@@ -17,6 +16,8 @@
 #include <sstream>
 
 #include "drivers/p3at/port_spec.h"
+
+static_assert(!TOML_EXCEPTIONS, "the configuration reader uses toml++ without exceptions");
 
 namespace lrnav::fw {
 
