@@ -126,7 +126,7 @@ TEST_P(DriverSim, VelocityIsClampedConvertedAndOdometryFollows) {
   EXPECT_NEAR(sim([](SimController& c) { return c.target_v_mps(); }), 0.4f, 1e-6f);
   run(2000);
   ASSERT_TRUE(base_->command_velocity(0.0f, 0.0f).ok());
-  run(1500);
+  run(2000);
   const double sx = sim([](SimController& c) { return c.x_m(); });
   EXPECT_GT(sx, 0.5);
   EXPECT_NEAR(base_->odometry().x_m, sx, 0.01);
@@ -139,7 +139,11 @@ TEST_P(DriverSim, VelocityIsClampedConvertedAndOdometryFollows) {
   run(1500);
   EXPECT_GT(base_->odometry().theta_rad, 0.3);
   EXPECT_GT(base_->odometry().w_radps, 0.3f);
-  EXPECT_NEAR(base_->odometry().theta_rad, sim([](SimController& c) { return c.theta_rad(); }), 0.02);
+  // Compare poses only once the robot stands still: while it turns the SIP lags by up to
+  // one period.
+  ASSERT_TRUE(base_->command_velocity(0.0f, 0.0f).ok());
+  run(800);
+  EXPECT_NEAR(base_->odometry().theta_rad, sim([](SimController& c) { return c.theta_rad(); }), 0.01);
   EXPECT_EQ(base_->command_velocity(NAN, 0.0f).code, Errc::invalid_argument);
   EXPECT_EQ(base_->commanded_w(), 0.0f);
 }
@@ -306,7 +310,7 @@ TEST_P(DriverSim, OldFirmwareDistanceUnits) {
   ASSERT_TRUE(base_->command_velocity(0.5f, 0.0f).ok());
   run(2500);  // 2.5 m of counts at 0.465 mm: the 15-bit counter (15.2 m) stays inside one wrap
   ASSERT_TRUE(base_->command_velocity(0.0f, 0.0f).ok());
-  run(2000);
+  run(2500);
   EXPECT_NEAR(base_->odometry().x_m, sim([](SimController& c) { return c.x_m(); }), 0.005);
 }
 
@@ -318,7 +322,7 @@ TEST_P(DriverSim, OdometryIntegratesAcrossCounterWraps) {
   ASSERT_TRUE(base_->command_velocity(0.5f, 0.0f).ok());
   run(2500);
   ASSERT_TRUE(base_->command_velocity(0.0f, 0.0f).ok());
-  run(2000);
+  run(2500);
   const double moved_sim = sim([](SimController& c) { return c.x_m(); }) - 32.5;
   EXPECT_GT(moved_sim, 0.5);
   EXPECT_NEAR(base_->odometry().x_m - x0, moved_sim, 0.01);
