@@ -6,7 +6,6 @@ lrnav_add_gtest(lrnav_p3at_tests
 # `lrnav base` end to end: the real executable against the simulated controller.
 lrnav_add_gtest(lrnav_cmd_base_tests SOURCES test_cmd_base.cpp LIBS lrnav_drv_p3at_sim lrnav_test_paths)
 add_dependencies(lrnav_cmd_base_tests lrnav)
-target_compile_definitions(lrnav_cmd_base_tests PRIVATE LRNAV_EXE="$<TARGET_FILE:lrnav>")
 
 # No heap after connecting: the drivers' steady state under the LD_PRELOAD counter.
 add_executable(lrnav_base_alloc_probe base_alloc_probe.cpp)

@@ -25,7 +25,7 @@ struct Outcome {
 
 Outcome run_lrnav(const std::string& args) {
   Outcome r;
-  const std::string cmd = std::string(LRNAV_EXE) + " " + args + " 2>/dev/null";
+  const std::string cmd = std::string(LRNAV_LRNAV_CMD) + " " + args + " 2>/dev/null";
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
   char buf[512];
