@@ -6,6 +6,7 @@
 #include <csignal>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <string>
 
@@ -129,7 +130,8 @@ int cmd_base(int argc, char** argv) {
 
   const Status opened = base.open();
   if (!opened) {
-    std::fprintf(stderr, "lrnav base: cannot connect to %s: %s\n", cfg.base.port.c_str(), errc_name(opened.code));
+    std::fprintf(stderr, "lrnav base: cannot connect to %s: %s%s%s\n", cfg.base.port.c_str(), errc_name(opened.code),
+                 opened.sys_errno ? ": " : "", opened.sys_errno ? std::strerror(opened.sys_errno) : "");
     return 1;
   }
   spin(base, 300, [&] { return base.odometry().t_us > 0; });

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 namespace lrnav::can {
 
@@ -98,7 +99,8 @@ Status CanBase::open() {
   if (!bus_) return Errc::invalid_argument;
   Status s = bus_->open();
   if (!s) {
-    logf(log_, hal::LogLevel::error, kTag, "cannot open CAN interface %s: %s", bus_->describe(), errc_name(s.code));
+    logf(log_, hal::LogLevel::error, kTag, "cannot open CAN interface %s: %s (%s)", bus_->describe(), errc_name(s.code),
+         s.sys_errno ? std::strerror(s.sys_errno) : "no OS error");
     return s;
   }
   open_ = true;
