@@ -3,15 +3,13 @@
 #pragma once
 
 #include "drivers/can/can_frame.h"
+#include "drivers/os/unique_fd.h"
 
 namespace lrnav::can {
 
 class SocketCanBus final : public CanBus {
  public:
   explicit SocketCanBus(const char* iface);
-  ~SocketCanBus() override;
-  SocketCanBus(const SocketCanBus&) = delete;
-  SocketCanBus& operator=(const SocketCanBus&) = delete;
   Status open() override;
   void close() override;
   Status send(const CanFrame& f) override;
@@ -21,7 +19,7 @@ class SocketCanBus final : public CanBus {
 
  private:
   char iface_[16] = {};
-  int fd_ = -1;
+  os::UniqueFd fd_;
 };
 
 }  // namespace lrnav::can

@@ -16,11 +16,6 @@
 
 namespace lrnav::p3at {
 
-void UniqueFd::reset(int fd) {
-  if (fd_ >= 0) ::close(fd_);
-  fd_ = fd;
-}
-
 int64_t monotonic_us() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -90,7 +85,7 @@ SerialTransport::SerialTransport(const char* device, int baud) : baud_(baud) {
 Status SerialTransport::open() {
   close();
   if (to_speed(baud_) == B0) return Errc::invalid_argument;
-  UniqueFd fd(::open(device_, O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC));
+  os::UniqueFd fd(::open(device_, O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC));
   if (!fd.valid()) return Status(errno == ENOENT ? Errc::no_device : Errc::io, errno);
   termios t{};
   if (tcgetattr(fd.get(), &t) != 0) return Status(Errc::io, errno);
@@ -149,7 +144,7 @@ Status TcpTransport::open() {
     freeaddrinfo(res);
     resolved_ = true;
   }
-  UniqueFd fd(::socket(addr_.ss_family, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0));
+  os::UniqueFd fd(::socket(addr_.ss_family, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0));
   if (!fd.valid()) return Status(Errc::io, errno);
   if (::connect(fd.get(), reinterpret_cast<const sockaddr*>(&addr_), addr_len_) != 0) {
     if (errno != EINPROGRESS) return Status(Errc::no_device, errno);

@@ -11,34 +11,10 @@
 #include <cstdint>
 
 #include "core/status.h"
+#include "drivers/os/unique_fd.h"
 #include "drivers/p3at/port_spec.h"
 
 namespace lrnav::p3at {
-
-class UniqueFd {
- public:
-  UniqueFd() = default;
-  explicit UniqueFd(int fd) : fd_(fd) {}
-  ~UniqueFd() { reset(); }
-  UniqueFd(UniqueFd&& o) noexcept : fd_(o.release()) {}
-  UniqueFd& operator=(UniqueFd&& o) noexcept {
-    if (this != &o) reset(o.release());
-    return *this;
-  }
-  UniqueFd(const UniqueFd&) = delete;
-  UniqueFd& operator=(const UniqueFd&) = delete;
-  int get() const { return fd_; }
-  bool valid() const { return fd_ >= 0; }
-  int release() {
-    const int f = fd_;
-    fd_ = -1;
-    return f;
-  }
-  void reset(int fd = -1);
-
- private:
-  int fd_ = -1;
-};
 
 class Transport {
  public:
@@ -60,7 +36,7 @@ class Transport {
 
  protected:
   virtual ssize_t write_some(const uint8_t* buf, size_t n);
-  UniqueFd fd_;
+  os::UniqueFd fd_;
 };
 
 class SerialTransport final : public Transport {

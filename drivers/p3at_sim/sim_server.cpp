@@ -15,6 +15,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <utility>
 
 namespace lrnav::p3at_sim {
 
@@ -24,10 +25,6 @@ int64_t mono_us() {
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return static_cast<int64_t>(ts.tv_sec) * 1000000 + ts.tv_nsec / 1000;
 }
-void close_fd(int& fd) {
-  if (fd >= 0) ::close(fd);
-  fd = -1;
-}
 }  // namespace
 
 SimServer::SimServer(const SimConfig& cfg) : ctl_(cfg) {}
@@ -36,30 +33,24 @@ SimServer::~SimServer() { stop(); }
 
 Status SimServer::serve_pty() {
   if (running_) return Errc::bad_state;
-  master_fd_ = posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-  if (master_fd_ < 0) return Status(Errc::no_device, errno);
-  if (grantpt(master_fd_) != 0 || unlockpt(master_fd_) != 0) {
-    const int e = errno;
-    close_fd(master_fd_);
-    return Status(Errc::io, e);
-  }
-  const char* name = ptsname(master_fd_);
-  if (!name) {
-    close_fd(master_fd_);
-    return Errc::io;
-  }
+  os::UniqueFd m(posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC));
+  if (!m.valid()) return Status(Errc::no_device, errno);
+  if (grantpt(m.get()) != 0 || unlockpt(m.get()) != 0) return Status(Errc::io, errno);
+  const char* name = ptsname(m.get());
+  if (!name) return Errc::io;
   std::snprintf(slave_path_, sizeof slave_path_, "%s", name);
   // Raw mode on the slave side so that nothing is echoed or translated even before the
   // client configures it; keeping one slave descriptor open keeps the master from seeing
   // hang-ups while the client reopens the port.
-  slave_keep_fd_ = ::open(slave_path_, O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-  if (slave_keep_fd_ >= 0) {
+  slave_keep_.reset(::open(slave_path_, O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC));
+  if (slave_keep_.valid()) {
     termios t{};
-    if (tcgetattr(slave_keep_fd_, &t) == 0) {
+    if (tcgetattr(slave_keep_.get(), &t) == 0) {
       cfmakeraw(&t);
-      tcsetattr(slave_keep_fd_, TCSANOW, &t);
+      tcsetattr(slave_keep_.get(), TCSANOW, &t);
     }
   }
+  master_ = std::move(m);
   running_ = true;
   thread_ = std::thread([this] { run(); });
   return {};
@@ -67,25 +58,20 @@ Status SimServer::serve_pty() {
 
 Status SimServer::serve_tcp(const char* host, int port) {
   if (running_) return Errc::bad_state;
-  listen_fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-  if (listen_fd_ < 0) return Status(Errc::io, errno);
+  os::UniqueFd l(::socket(AF_INET, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0));
+  if (!l.valid()) return Status(Errc::io, errno);
   const int one = 1;
-  setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+  setsockopt(l.get(), SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_port = htons(static_cast<uint16_t>(port));
-  if (inet_pton(AF_INET, host, &a.sin_addr) != 1) {
-    close_fd(listen_fd_);
-    return Errc::invalid_argument;
-  }
-  if (::bind(listen_fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || ::listen(listen_fd_, 1) != 0) {
-    const int e = errno;
-    close_fd(listen_fd_);
-    return Status(Errc::io, e);
-  }
+  if (inet_pton(AF_INET, host, &a.sin_addr) != 1) return Errc::invalid_argument;
+  if (::bind(l.get(), reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || ::listen(l.get(), 1) != 0)
+    return Status(Errc::io, errno);
   socklen_t len = sizeof a;
-  getsockname(listen_fd_, reinterpret_cast<sockaddr*>(&a), &len);
+  getsockname(l.get(), reinterpret_cast<sockaddr*>(&a), &len);
   port_ = ntohs(a.sin_port);
+  listen_ = std::move(l);
   running_ = true;
   thread_ = std::thread([this] { run(); });
   return {};
@@ -93,11 +79,18 @@ Status SimServer::serve_tcp(const char* host, int port) {
 
 void SimServer::stop() {
   if (running_.exchange(false) && thread_.joinable()) thread_.join();
-  int c = client_fd_.exchange(-1);
-  close_fd(c);
-  close_fd(listen_fd_);
-  close_fd(slave_keep_fd_);
-  close_fd(master_fd_);
+  client_.reset();
+  connected_ = false;
+  listen_.reset();
+  slave_keep_.reset();
+  master_.reset();
+}
+
+void SimServer::drop_client() {
+  client_.reset();
+  connected_ = false;
+  std::lock_guard<std::mutex> lock(mu_);
+  ctl_.reset_link();
 }
 
 void SimServer::pump(int fd, int64_t now) {
@@ -109,11 +102,8 @@ void SimServer::pump(int fd, int64_t now) {
       ctl_.receive(buf, static_cast<size_t>(k), now);
       continue;
     }
-    if (k == 0 && fd != master_fd_) {  // TCP client went away
-      int c = client_fd_.exchange(-1);
-      close_fd(c);
-      std::lock_guard<std::mutex> lock(mu_);
-      ctl_.reset_link();
+    if (k == 0 && fd != master_.get()) {  // TCP client went away
+      drop_client();
       return;
     }
     break;  // EAGAIN, or EIO on a pty without a client
@@ -126,7 +116,7 @@ void SimServer::pump(int fd, int64_t now) {
   }
   size_t done = 0;
   while (done < n) {
-    const ssize_t k = fd == master_fd_ ? ::write(fd, buf + done, n - done)
+    const ssize_t k = fd == master_.get() ? ::write(fd, buf + done, n - done)
                                        : ::send(fd, buf + done, n - done, MSG_NOSIGNAL);
     if (k <= 0) break;  // full or gone: the bytes are lost, as on a real line
     done += static_cast<size_t>(k);
@@ -136,28 +126,24 @@ void SimServer::pump(int fd, int64_t now) {
 void SimServer::run() {
   while (running_) {
     const int64_t now = mono_us();
-    if (master_fd_ >= 0) {
-      pollfd p{master_fd_, POLLIN, 0};
+    if (master_.valid()) {
+      pollfd p{master_.get(), POLLIN, 0};
       ::poll(&p, 1, 5);
-      pump(master_fd_, mono_us());
+      pump(master_.get(), mono_us());
       continue;
     }
-    if (kick_.exchange(false)) {
-      int c = client_fd_.exchange(-1);
-      close_fd(c);
-      std::lock_guard<std::mutex> lock(mu_);
-      ctl_.reset_link();
-    }
-    if (client_fd_ < 0) {
-      pollfd p{listen_fd_, POLLIN, 0};
+    if (kick_.exchange(false) && client_.valid()) drop_client();
+    if (!client_.valid()) {
+      pollfd p{listen_.get(), POLLIN, 0};
       if (::poll(&p, 1, 5) > 0) {
-        const int c = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
-        if (c >= 0) {
+        os::UniqueFd c(::accept4(listen_.get(), nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC));
+        if (c.valid()) {
           const int one = 1;
-          setsockopt(c, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+          setsockopt(c.get(), IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
           std::lock_guard<std::mutex> lock(mu_);
           ctl_.reset_link();
-          client_fd_ = c;
+          client_ = std::move(c);
+          connected_ = true;
           ++accepted_;
         }
       }
@@ -168,9 +154,9 @@ void SimServer::run() {
       }
       continue;
     }
-    pollfd p{client_fd_, POLLIN, 0};
+    pollfd p{client_.get(), POLLIN, 0};
     ::poll(&p, 1, 5);
-    pump(client_fd_, mono_us());
+    pump(client_.get(), mono_us());
   }
 }
 

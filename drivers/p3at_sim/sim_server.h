@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "core/status.h"
+#include "drivers/os/unique_fd.h"
 #include "drivers/p3at_sim/sim_controller.h"
 
 namespace lrnav::p3at_sim {
@@ -30,7 +31,7 @@ class SimServer {
 
   const char* slave_path() const { return slave_path_; }
   int port() const { return port_; }
-  bool client_connected() const { return client_fd_ >= 0; }
+  bool client_connected() const { return connected_.load(); }
   uint32_t clients_accepted() const { return accepted_.load(); }
   // Drops the current TCP client (the driver sees the peer close).
   void kick_client() { kick_.store(true); }
@@ -51,10 +52,13 @@ class SimServer {
   std::atomic<bool> running_{false};
   std::atomic<bool> kick_{false};
   std::atomic<uint32_t> accepted_{0};
-  int master_fd_ = -1;      // pty master
-  int slave_keep_fd_ = -1;  // keeps the slave side configured while no client has it open
-  int listen_fd_ = -1;
-  std::atomic<int> client_fd_{-1};
+  void drop_client();
+
+  os::UniqueFd master_;      // pty master
+  os::UniqueFd slave_keep_;  // keeps the slave side configured while no client has it open
+  os::UniqueFd listen_;
+  os::UniqueFd client_;      // the TCP client; touched by the server thread only
+  std::atomic<bool> connected_{false};
   char slave_path_[64] = {};
   int port_ = 0;
 };
