@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <memory>
 #include <string>
@@ -182,6 +183,8 @@ TEST_P(DriverSim, SilentLineMeansLinkLostAndZeroVelocityWithin200ms) {
   }));
   const int64_t dt_ms = (monotonic_us() - t0) / 1000;
   EXPECT_LE(dt_ms, 200) << "link loss took " << dt_ms << " ms to stop the robot";
+  RecordProperty("link_loss_to_zero_velocity_ms", static_cast<int>(dt_ms));
+  std::printf("link loss to zero velocity at the controller: %lld ms\n", static_cast<long long>(dt_ms));
   EXPECT_EQ(base_->commanded_v(), 0.0f);
   EXPECT_EQ(base_->command_velocity(0.3f, 0.0f).code, Errc::disconnected);
   // Still silent: the driver gives up on the link and reconnects when the controller speaks.
