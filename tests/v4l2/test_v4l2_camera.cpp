@@ -152,7 +152,10 @@ TEST(V4l2Camera, StallIsReportedAtOnceAndTheStreamRestarted) {
   hal::CapturedFrame f;
   ASSERT_TRUE(cam.next_frame(f, 200).ok());
   r.dev.stalls = 1;
+  r.dev.clock = &r.clock;
+  const int64_t t0 = r.clock.now_us();
   EXPECT_EQ(cam.next_frame(f, -1).code, Errc::timeout);  // -1: the configured 200 ms
+  EXPECT_EQ(r.clock.now_us() - t0, 200'000);             // reported when the wait ends, not later
   EXPECT_EQ(cam.status().state, hal::CameraState::stalled);
   EXPECT_EQ(cam.status().stalls, 1u);
   EXPECT_EQ(r.dev.stream_offs, 0);  // reported first; the restart comes on the next call
@@ -225,6 +228,22 @@ TEST(V4l2Camera, LostDeviceIsReopenedWithBackoff) {
   EXPECT_EQ(cam.counters().reopens, 1u);
   EXPECT_GE(cam.status().restarts, 1u);
   EXPECT_TRUE(r.log.contains("device back"));
+}
+
+TEST(V4l2Camera, NoFrameRightAfterAReopenIsNotAStall) {
+  Rig r;
+  V4l2Camera& cam = r.make();
+  ASSERT_TRUE(cam.start().ok());
+  hal::CapturedFrame f;
+  r.dev.unplug();
+  ASSERT_EQ(cam.next_frame(f, 200).code, Errc::no_device);
+  r.dev.plug();
+  r.dev.stalls = 1;  // the reopened stream is slow to deliver its first frame
+  EXPECT_EQ(cam.next_frame(f, 200).code, Errc::timeout);
+  EXPECT_EQ(cam.status().state, hal::CameraState::streaming);
+  EXPECT_EQ(cam.status().stalls, 0u);
+  EXPECT_EQ(cam.counters().reopens, 1u);
+  EXPECT_TRUE(cam.next_frame(f, 200).ok());
 }
 
 TEST(V4l2Camera, BackoffDoublesUpToTheCap) {
