@@ -1,0 +1,205 @@
+// SPDX-License-Identifier: MIT
+// Kalman filter of chapter 5 / appendix B. See kalman_filter.h and docs/algorithms/filter.md.
+#include "core/kalman_filter.h"
+
+#include <cmath>
+
+namespace lrnav {
+namespace {
+
+constexpr float kTinyGain = 1e-12f;  // |gain| below this cannot map a value to the state
+
+bool finite(float v) { return std::isfinite(v); }
+
+int state_index_of(size_t measure) {
+  return measure < static_cast<size_t>(kHeadingMeasures) ? KalmanFilter::kTheta : KalmanFilter::kDist;
+}
+
+}  // namespace
+
+KalmanParams table_5_1_params() {
+  KalmanParams p;
+  // Table 5.1's residual variances, mapped from its row order (c1 lights, c2 entropy,
+  // c3 symmetry, c4 vanishing point, c5 phase, z1 TTC, z2 Jeffrey, z3 entropy) to MeasureId.
+  p.model[index_of(MeasureId::col_lights)].variance = 15.0f;
+  p.model[index_of(MeasureId::col_entropy)].variance = 31.0f;
+  p.model[index_of(MeasureId::col_symmetry)].variance = 31.0f;
+  p.model[index_of(MeasureId::col_vp)].variance = 30.0f;
+  p.model[index_of(MeasureId::col_phase)].variance = 57.0f;
+  p.model[index_of(MeasureId::dist_ttc)].variance = 0.24f;
+  p.model[index_of(MeasureId::dist_jeffrey)].variance = 8350.0f;
+  p.model[index_of(MeasureId::dist_entropy)].variance = 8350.0f;
+  return p;
+}
+
+const char* kalman_params_problem(const KalmanParams& p) {
+  for (const LinearModel& m : p.model) {
+    if (!finite(m.gain) || !finite(m.offset) || !finite(m.variance)) return "a measure model has a non-finite coefficient";
+    if (std::fabs(m.gain) < kTinyGain) return "a measure model has a zero gain";
+    if (!(m.variance > 0.0f)) return "a measure model has a variance that is not positive";
+  }
+  const float values[] = {p.sigma_u_theta, p.sigma_u_d, p.theta0_deg, p.theta_dot0, p.d0_m, p.d_dot0,
+                          p.sd_theta0, p.sd_theta_dot0, p.sd_d0, p.sd_d_dot0, p.gate_sigma,
+                          p.min_variance, p.max_variance, p.max_dt_s};
+  for (float v : values) {
+    if (!finite(v)) return "a filter parameter is not finite";
+  }
+  if (p.sigma_u_theta < 0.0f || p.sigma_u_d < 0.0f) return "process noise must not be negative";
+  if (!(p.sd_theta0 > 0.0f) || !(p.sd_theta_dot0 > 0.0f) || !(p.sd_d0 > 0.0f) || !(p.sd_d_dot0 > 0.0f))
+    return "initial standard deviations must be positive";
+  if (p.gate_sigma < 0.0f) return "gate_sigma must not be negative";
+  if (!(p.min_variance > 0.0f) || !(p.max_variance > p.min_variance))
+    return "need 0 < min_variance < max_variance";
+  if (!(p.max_dt_s > 0.0f)) return "max_dt_s must be positive";
+  return nullptr;
+}
+
+Status validate(const KalmanParams& p) {
+  return kalman_params_problem(p) == nullptr ? Status{} : Status{Errc::invalid_argument};
+}
+
+KalmanFilter::KalmanFilter() : p_(table_5_1_params()) { reset(); }
+
+KalmanFilter::KalmanFilter(const KalmanParams& p) : p_(validate(p).ok() ? p : table_5_1_params()) { reset(); }
+
+Status KalmanFilter::configure(const KalmanParams& p) {
+  const Status s = validate(p);
+  if (!s.ok()) return s;
+  p_ = p;
+  reset();
+  return s;
+}
+
+void KalmanFilter::reset() {
+  x_ << p_.theta0_deg, p_.theta_dot0, p_.d0_m, p_.d_dot0;
+  P_.setZero();
+  P_(kTheta, kTheta) = p_.sd_theta0 * p_.sd_theta0;
+  P_(kThetaDot, kThetaDot) = p_.sd_theta_dot0 * p_.sd_theta_dot0;
+  P_(kDist, kDist) = p_.sd_d0 * p_.sd_d0;
+  P_(kDistDot, kDistDot) = p_.sd_d_dot0 * p_.sd_d_dot0;
+  rejected_run_.fill(0);
+}
+
+void KalmanFilter::reset_distance() { reset_distance(p_.d0_m, p_.d_dot0); }
+
+void KalmanFilter::reset_distance(float d0_m, float d_dot) {
+  x_(kDist) = finite(d0_m) ? d0_m : p_.d0_m;
+  x_(kDistDot) = finite(d_dot) ? d_dot : p_.d_dot0;
+  // Decorrelate the distance block from the heading block and restart its uncertainty.
+  P_.row(kDist).setZero();
+  P_.col(kDist).setZero();
+  P_.row(kDistDot).setZero();
+  P_.col(kDistDot).setZero();
+  P_(kDist, kDist) = p_.sd_d0 * p_.sd_d0;
+  P_(kDistDot, kDistDot) = p_.sd_d_dot0 * p_.sd_d_dot0;
+  for (size_t i = kHeadingMeasures; i < static_cast<size_t>(kMeasures); ++i) rejected_run_[i] = 0;
+}
+
+void KalmanFilter::predict(float dt_s) {
+  if (!finite(dt_s) || dt_s < 0.0f) return;
+  const float t = dt_s > p_.max_dt_s ? p_.max_dt_s : dt_s;
+  // Phi X with Phi block diagonal [1 T; 0 1]: written out, it is exact and cheap.
+  x_(kTheta) += t * x_(kThetaDot);
+  x_(kDist) += t * x_(kDistDot);
+  Mat4 phi = Mat4::Identity();
+  phi(kTheta, kThetaDot) = t;
+  phi(kDist, kDistDot) = t;
+  P_ = (phi * P_ * phi.transpose()).eval();
+  P_(kThetaDot, kThetaDot) += p_.sigma_u_theta * p_.sigma_u_theta * t;
+  P_(kDistDot, kDistDot) += p_.sigma_u_d * p_.sigma_u_d * t;
+  condition();
+}
+
+bool KalmanFilter::scalar_update(int k, float y, float r) {
+  const float s = P_(k, k) + r;  // innovation variance M S M^T + R for a unit row
+  if (!finite(s) || !(s > 0.0f)) return false;
+  const float innovation = y - x_(k);
+  if (p_.gate_sigma > 0.0f && innovation * innovation > p_.gate_sigma * p_.gate_sigma * s) {
+    ++gate_rejections_;
+    return false;
+  }
+  const Vec4 gain = P_.col(k) / s;  // eq. B.14
+  x_ += gain * innovation;          // eq. B.15
+  // Joseph form of eq. B.16: (I - K m) P (I - K m)^T + K R K^T, m = e_k^T.
+  Mat4 a = Mat4::Identity();
+  a.col(k) -= gain;
+  P_ = (a * P_ * a.transpose()).eval();
+  P_.noalias() += (r * gain) * gain.transpose();
+  return true;
+}
+
+int KalmanFilter::update(const Observations& z) {
+  int used = 0;
+  for (size_t i = 0; i < z.size(); ++i) {
+    const Observation& o = z[i];
+    if (!o.valid || !finite(o.value) || !finite(o.weight) || !(o.weight > 0.0f)) continue;
+    const LinearModel& m = p_.model[i];
+    const float y = m.apply(o.value);
+    const float w = o.weight > 1.0f ? 1.0f : o.weight;
+    const float r = m.variance / w;
+    if (!finite(y) || !finite(r) || !(r > 0.0f)) continue;
+    const bool gate_on = p_.gate_sigma > 0.0f;
+    const float saved_gate = p_.gate_sigma;
+    // After too many consecutive rejections, accept one to recover from a wrong state.
+    if (gate_on && rejected_run_[i] >= p_.max_rejections) p_.gate_sigma = 0.0f;
+    const bool ok = scalar_update(state_index_of(i), y, r);
+    p_.gate_sigma = saved_gate;
+    if (ok) {
+      rejected_run_[i] = 0;
+      ++used;
+      condition();
+    } else if (gate_on && rejected_run_[i] < 255) {
+      ++rejected_run_[i];
+    }
+  }
+  return used;
+}
+
+int KalmanFilter::step(float dt_s, const Observations& z, bool gated) {
+  predict(dt_s);
+  return gated ? 0 : update(z);
+}
+
+void KalmanFilter::condition() {
+  bool ok = x_.allFinite() && P_.allFinite();
+  if (ok) {
+    P_ = (0.5f * (P_ + P_.transpose())).eval();
+    for (int i = 0; i < 4; ++i) {
+      float& v = P_(i, i);
+      if (v < p_.min_variance) v = p_.min_variance;
+      if (v > p_.max_variance) v = p_.max_variance;
+    }
+    // Keep every correlation strictly inside (-1, 1) so that P stays positive definite.
+    constexpr float kMaxCorrelation = 0.999f;
+    for (int i = 0; i < 4; ++i) {
+      for (int j = i + 1; j < 4; ++j) {
+        const float lim = kMaxCorrelation * std::sqrt(P_(i, i) * P_(j, j));
+        float c = P_(i, j);
+        if (c > lim) c = lim;
+        if (c < -lim) c = -lim;
+        P_(i, j) = c;
+        P_(j, i) = c;
+      }
+    }
+    if (x_(kDist) < 0.0f) x_(kDist) = 0.0f;  // a distance to the end is never negative
+    ok = P_.allFinite();
+  }
+  if (!ok) {
+    ++nonfinite_resets_;
+    reset();
+  }
+}
+
+float KalmanFilter::heading_sd_deg() const { return std::sqrt(P_(kTheta, kTheta)); }
+float KalmanFilter::distance_sd_m() const { return std::sqrt(P_(kDist, kDist)); }
+
+KalmanFilter::ObsMatrix KalmanFilter::observation_matrix() const {
+  ObsMatrix m = ObsMatrix::Zero();
+  for (size_t i = 0; i < static_cast<size_t>(kMeasures); ++i) {
+    const int row = static_cast<int>(i);
+    m(row, state_index_of(i)) = 1.0f / p_.model[i].gain;  // validate() keeps gain away from 0
+  }
+  return m;
+}
+
+}  // namespace lrnav
