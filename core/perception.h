@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: MIT
+// The per-frame perception pipeline (chapters 3-5, section 8.4):
+//   frame -> rapid-perception gate -> 5 heading measures + 3 distance measures
+//         -> robust heading fusion (outlier rejection) -> Kalman filter (theta, theta', d, d').
+// A gated frame (entropy nearly unchanged since the last fully processed frame) skips the
+// measures and only advances the filter's prediction. process() touches no heap.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "core/calibration.h"
+#include "core/column_estimate.h"
+#include "core/frame.h"
+#include "core/kalman_filter.h"
+#include "core/measure_id.h"
+#include "core/measure_lights.h"
+#include "core/status.h"
+
+namespace lrnav {
+
+struct PerceptionConfig {
+  float hfov_deg = 56.0f;      // horizontal field of view; overrides the calibration's
+  bool gate_enabled = true;    // rapid perception (section 8.4)
+  float gate_fraction = 0.01f; // gate threshold, fraction of the corridor's first-frame entropy
+  float horizon_row = -1.0f;   // horizon row in frame pixels; < 0: (H - 1) / 2 (level camera)
+  LightsParams lights{};
+};
+
+struct PerceptionOutput {
+  bool valid = false;          // the frame was informative and the filter state is usable
+  bool gated = false;          // the gate skipped the measures on this frame
+  float heading_deg = 0.0f;    // filtered heading, positive = turned right of the corridor axis
+  float heading_raw_deg = 0.0f;// fused heading of this frame before the filter
+  bool heading_valid = false;  // heading_deg is backed by at least one measurement
+  bool heading_raw_valid = false;
+  float heading_sigma_deg = 0.0f;  // filter's standard deviation of heading_deg
+  float distance_m = 0.0f;     // filtered distance to the end of the corridor
+  bool distance_valid = false;
+  float entropy = 0.0f;        // whole-frame entropy (bits), the gate's quantity
+  std::array<ColumnEstimate, kHeadingMeasures> col{};  // per heading measure, 32-px columns
+  std::array<float, kHeadingMeasures> col_heading_deg{};  // calibrated heading per measure
+  std::array<bool, kHeadingMeasures> col_used{};          // survived outlier rejection
+  std::array<float, kDistanceMeasures> dist_m{};          // per distance measure, metres
+  std::array<bool, kDistanceMeasures> dist_valid{};
+};
+
+// Robust fusion of the calibrated per-measure headings: weighted median (weights
+// confidence / variance), then the weighted mean of the measures within the outlier gate.
+// Marks used[i]; returns false when no measure is valid.
+bool fuse_headings(const std::array<float, kHeadingMeasures>& heading_deg,
+                   const std::array<bool, kHeadingMeasures>& valid,
+                   const std::array<float, kHeadingMeasures>& weight,
+                   const std::array<float, kHeadingMeasures>& sigma_deg, float outlier_sigma,
+                   float outlier_floor_deg, float& fused, std::array<bool, kHeadingMeasures>& used);
+
+template <int W, int H>
+class Perception {
+ public:
+  Perception() = default;
+  // Validates the configuration and calibration (finite, positive variances, hfov in
+  // (10, 170) degrees) and resets the state.
+  Status init(const PerceptionConfig& cfg, const Calibration& cal);
+  // One frame at time t_us (monotonic microseconds) while the robot moves at speed_mps.
+  const PerceptionOutput& process(const Frame<W, H>& frame, int64_t t_us, float speed_mps);
+  // New corridor or after a turn: resets the gate's reference and the filter.
+  void reset();
+  const PerceptionOutput& output() const { return out_; }
+  const Calibration& calibration() const { return cal_; }
+
+ private:
+  PerceptionConfig cfg_{};
+  Calibration cal_{};
+  PerceptionOutput out_{};
+  bool initialised_ = false;
+  // Gate, filter and distance-measure state.
+  float gate_reference_entropy_ = 0.0f;  // entropy of the last fully processed frame
+  float gate_first_entropy_ = 0.0f;      // entropy of the corridor's first frame
+  bool gate_has_reference_ = false;
+  int64_t last_t_us_ = 0;                // time of the last frame the filter saw
+  bool has_last_t_ = false;
+  Frame<W, H> prev_frame_{};             // last fully processed frame (distance measures)
+  int64_t prev_frame_t_us_ = 0;
+  bool has_prev_frame_ = false;
+  KalmanFilter kf_{};
+};
+
+}  // namespace lrnav
