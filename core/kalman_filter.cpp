@@ -38,6 +38,9 @@ const char* kalman_params_problem(const KalmanParams& p) {
     if (std::fabs(m.gain) < kTinyGain) return "a measure model has a zero gain";
     if (!(m.variance > 0.0f)) return "a measure model has a variance that is not positive";
   }
+  for (float v : p.rel_sd) {
+    if (!finite(v) || v < 0.0f) return "a relative noise (rel_sd) is negative or not finite";
+  }
   const float values[] = {p.sigma_u_theta, p.sigma_u_d, p.theta0_deg, p.theta_dot0, p.d0_m, p.d_dot0,
                           p.sd_theta0, p.sd_theta_dot0, p.sd_d0, p.sd_d_dot0, p.gate_sigma,
                           p.min_variance, p.max_variance, p.max_dt_s};
@@ -136,13 +139,18 @@ int KalmanFilter::update(const Observations& z) {
     const LinearModel& m = p_.model[i];
     const float y = m.apply(o.value);
     const float w = o.weight > 1.0f ? 1.0f : o.weight;
-    const float r = m.variance / w;
+    const int k = state_index_of(i);
+    // The larger of prediction and measurement: a wrong small prediction must not make a
+    // far measurement look precise, nor a spuriously small measurement look precise.
+    const float scale = std::fmax(std::fabs(x_(k)), std::fabs(y));
+    const float rel = p_.rel_sd[i] * scale;
+    const float r = (m.variance + rel * rel) / w;
     if (!finite(y) || !finite(r) || !(r > 0.0f)) continue;
     const bool gate_on = p_.gate_sigma > 0.0f;
     const float saved_gate = p_.gate_sigma;
     // After too many consecutive rejections, accept one to recover from a wrong state.
     if (gate_on && rejected_run_[i] >= p_.max_rejections) p_.gate_sigma = 0.0f;
-    const bool ok = scalar_update(state_index_of(i), y, r);
+    const bool ok = scalar_update(k, y, r);
     p_.gate_sigma = saved_gate;
     if (ok) {
       rejected_run_[i] = 0;

@@ -42,6 +42,10 @@ using Observations = std::array<Observation, kMeasures>;  // indexed by MeasureI
 struct KalmanParams {
   // Raw value -> state models, one per MeasureId (from the calibration file).
   std::array<LinearModel, kMeasures> model{};
+  // Relative noise per measure: R_i = variance_i + (rel_sd_i * max(|prediction|, |y_i|))^2. The
+  // distance measures' errors grow with the distance (time-to-collision is 1/C with C ~ 1/d),
+  // which a constant variance cannot express; 0 keeps R_i = variance_i (the dissertation's).
+  std::array<float, kMeasures> rel_sd{};
   float sigma_u_theta = 0.03f;  // random heading acceleration, deg/s per sqrt(s)  (Table 5.1: 0.03)
   float sigma_u_d = 0.05f;      // random speed change, m/s per sqrt(s)  (see docs/algorithms/filter.md)
   // Initial state (eq. 5.13): straight ahead, 15 m to go, driving at 0.4 m/s.
