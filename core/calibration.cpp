@@ -31,8 +31,8 @@ constexpr FilterKey kFilterKeys[] = {
     {"filter.outlier_floor_deg", &FilterNoise::outlier_floor_deg, true},
 };
 constexpr int kFilterKeyCount = static_cast<int>(sizeof(kFilterKeys) / sizeof(kFilterKeys[0]));
-// Key slots: 0 = hfov_deg, 1 + 3m + field for the measures, then the filter keys.
-constexpr int kKeySlots = 1 + 3 * kMeasures + kFilterKeyCount;
+// Key slots: 0 = hfov_deg, 1 + 4m + field for the measures, then the filter keys.
+constexpr int kKeySlots = 1 + 4 * kMeasures + kFilterKeyCount;
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
@@ -57,7 +57,7 @@ int resolve(std::string_view key, Calibration& c, float*& target, bool& positive
     if (key == kFilterKeys[i].name) {
       target = &(c.filter.*kFilterKeys[i].member);
       positive = kFilterKeys[i].positive;
-      return 1 + 3 * kMeasures + i;
+      return 1 + 4 * kMeasures + i;
     }
   }
   const size_t dot = key.rfind('.');
@@ -66,9 +66,10 @@ int resolve(std::string_view key, Calibration& c, float*& target, bool& positive
   for (int m = 0; m < kMeasures; ++m) {
     if (name != measure_name(static_cast<MeasureId>(m))) continue;
     LinearModel& lm = c.model[static_cast<size_t>(m)];
-    if (field == "gain") { target = &lm.gain; return 1 + 3 * m + 0; }
-    if (field == "offset") { target = &lm.offset; return 1 + 3 * m + 1; }
-    if (field == "variance") { target = &lm.variance; positive = true; return 1 + 3 * m + 2; }
+    if (field == "gain") { target = &lm.gain; return 1 + 4 * m + 0; }
+    if (field == "offset") { target = &lm.offset; return 1 + 4 * m + 1; }
+    if (field == "variance") { target = &lm.variance; positive = true; return 1 + 4 * m + 2; }
+    if (field == "rel_sd") { target = &c.rel_sd[static_cast<size_t>(m)]; return 1 + 4 * m + 3; }
     return -1;
   }
   return -1;
@@ -148,7 +149,7 @@ Status parse_calibration(const char* text, size_t len, Calibration& out, Calibra
     float v = 0.0f;
     if (!parse_float(val, v)) { err.what = "value is not a finite number"; return Errc::invalid_argument; }
     if (positive && !(v > 0.0f)) { err.what = "value must be positive"; return Errc::invalid_argument; }
-    if (key == "filter.gate_sigma" && v < 0.0f) { err.what = "value must not be negative"; return Errc::invalid_argument; }
+    if ((key == "filter.gate_sigma" || key.ends_with(".rel_sd")) && v < 0.0f) { err.what = "value must not be negative"; return Errc::invalid_argument; }
     if (is_hfov && !(v > 10.0f && v < 170.0f)) { err.what = "hfov_deg must be in (10, 170)"; return Errc::invalid_argument; }
     *target = v;
   }
@@ -169,6 +170,7 @@ size_t write_calibration(const Calibration& c, char* buf, size_t cap) {
     w.put(name); w.put(".gain = "); w.num(lm.gain); w.put("\n");
     w.put(name); w.put(".offset = "); w.num(lm.offset); w.put("\n");
     w.put(name); w.put(".variance = "); w.num(lm.variance); w.put("\n");
+    w.put(name); w.put(".rel_sd = "); w.num(c.rel_sd[static_cast<size_t>(m)]); w.put("\n");
   }
   for (const FilterKey& k : kFilterKeys) w.kv(k.name, c.filter.*k.member);
   if (!w.ok) return 0;

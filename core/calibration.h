@@ -10,7 +10,7 @@
 //  - Distance measures (MeasureId::dist_*): metres = gain * raw + offset, raw being tau
 //    times speed for TTC (already metres), the Jeffrey divergence or the entropy difference.
 // Text format (docs/algorithms/calibration.md): one `key = value` per line, '#' comments,
-// blank lines ignored, keys `hfov_deg`, `<measure>.gain|offset|variance`,
+// blank lines ignored, keys `hfov_deg`, `<measure>.gain|offset|variance|rel_sd`,
 // `filter.<name>`. Unknown keys, malformed numbers, non-finite values, non-positive
 // variances and duplicate keys are rejected with the line number.
 // Parsing works on an in-memory buffer (the core does no I/O); reading the file is the
@@ -47,6 +47,8 @@ struct FilterNoise {
 struct Calibration {
   float hfov_deg = 56.0f;
   std::array<LinearModel, kMeasures> model{};
+  // Relative noise per measure (KalmanParams::rel_sd): R = variance + (rel_sd * value)^2.
+  std::array<float, kMeasures> rel_sd{};
   FilterNoise filter{};
 
   const LinearModel& operator[](MeasureId m) const { return model[index_of(m)]; }

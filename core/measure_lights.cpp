@@ -49,43 +49,73 @@ ColumnEstimate measure_lights(const Frame<W, H>& f, const FrameStats& st, const 
   ColumnEstimate e;
   if (!informative(st)) return e;
   constexpr int kRows = H / 2;
+  constexpr int kN = kRows * W;
   const TwoMeans tm = two_means(f, kRows);
   const float sep = tm.bright - tm.dark;
   if (sep < static_cast<float>(p.min_separation)) return e;
-  std::array<uint16_t, W> cnt{};
-  uint32_t total = 0;
-  for (int y = 0; y < kRows; ++y) {
-    const uint8_t* r = f.row(y);
-    for (int x = 0; x < W; ++x) {
-      if (r[x] < tm.threshold) continue;
+  // Bright pixels, then their 8-connected components (iterative flood fill, fixed stack).
+  std::array<int8_t, kN> label{};  // 0 dark, 1 bright unvisited, 2 kept light, 3 rejected
+  for (int y = 0; y < kRows; ++y)
+    for (int x = 0; x < W; ++x) label[y * W + x] = f.at(x, y) >= tm.threshold ? 1 : 0;
+  std::array<int16_t, kN> stack{}, comp{};
+  const int max_blob = p.max_blob_pixels > 0 ? p.max_blob_pixels : (W * H) / 48;
+  std::array<float, W> cnt{};
+  float total = 0.0f;
+  for (int start = 0; start < kN; ++start) {
+    if (label[start] != 1) continue;
+    int sp = 0, nc = 0;
+    bool touches_horizon = false;
+    stack[sp++] = static_cast<int16_t>(start);
+    label[start] = 3;
+    while (sp > 0) {
+      const int i = stack[--sp];
+      comp[nc++] = static_cast<int16_t>(i);
+      const int x = i % W, y = i / W;
+      if (y == kRows - 1) touches_horizon = true;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          if (xx < 0 || yy < 0 || xx >= W || yy >= kRows) continue;
+          const int j = yy * W + xx;
+          if (label[j] != 1) continue;
+          label[j] = 3;
+          stack[sp++] = static_cast<int16_t>(j);
+        }
+    }
+    // A light: a compact blob on the ceiling, not a wall (walls reach down to the horizon).
+    if (touches_horizon || nc > max_blob) continue;
+    for (int k = 0; k < nc; ++k) {
+      const int i = comp[k];
+      const int x = i % W, y = i / W;
       if (p.ullman_contrast) {
-        // Mean of the darker half (4 of 8) of the neighbours inside the frame.
+        // Mean of the darker half of the neighbours inside the frame.
         std::array<int, 8> nb{};
-        int k = 0;
+        int n = 0;
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
             if (dx == 0 && dy == 0) continue;
             const int xx = x + dx, yy = y + dy;
             if (xx < 0 || yy < 0 || xx >= W || yy >= H) continue;
-            nb[k++] = f.at(xx, yy);
+            nb[n++] = f.at(xx, yy);
           }
-        for (int i = 1; i < k; ++i)  // insertion sort, k <= 8
-          for (int j = i; j > 0 && nb[j] < nb[j - 1]; --j) { const int t = nb[j]; nb[j] = nb[j - 1]; nb[j - 1] = t; }
-        const int half = k / 2 > 0 ? k / 2 : 1;
-        int s = 0;
-        for (int i = 0; i < half; ++i) s += nb[i];
-        const float m = static_cast<float>(s) / static_cast<float>(half);
-        const float iv = static_cast<float>(r[x]);
+        for (int a2 = 1; a2 < n; ++a2)
+          for (int b2 = a2; b2 > 0 && nb[b2] < nb[b2 - 1]; --b2) { const int t = nb[b2]; nb[b2] = nb[b2 - 1]; nb[b2 - 1] = t; }
+        const int half = n / 2 > 0 ? n / 2 : 1;
+        int s2 = 0;
+        for (int a2 = 0; a2 < half; ++a2) s2 += nb[a2];
+        const float m = static_cast<float>(s2) / static_cast<float>(half);
+        const float iv = static_cast<float>(f.at(x, y));
         if ((iv - m) / (iv + m + 1e-3f) < p.min_local_contrast) continue;
       }
-      ++cnt[x];
-      ++total;
+      label[i] = 2;
+      cnt[x] += 1.0f;
+      total += 1.0f;
     }
   }
-  if (total == 0) return e;
-  if (static_cast<float>(total) > p.max_bright_fraction * static_cast<float>(kRows * W)) return e;
+  if (total <= 0.0f) return e;
+  if (total > p.max_bright_fraction * static_cast<float>(kN)) return e;
   // Continuous median: each column's pixels spread uniformly over [x - 1/2, x + 1/2].
-  const float half = 0.5f * static_cast<float>(total);
+  const float half = 0.5f * total;
   float cum = 0.0f, col = 0.0f;
   for (int x = 0; x < W; ++x) {
     const float c = cnt[x];

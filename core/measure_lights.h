@@ -4,6 +4,10 @@
 // histogram from centres at the minimum and maximum); the median column of the brighter
 // cluster is the corridor centre (a median, so that a specular reflection on one wall does
 // not pull it). The median is interpolated within its column (sub-pixel).
+// Refinement: with auto exposure the lit walls are as bright as the lamps at 32x24, so the
+// bright cluster is split into 8-connected blobs and only compact blobs (at most
+// max_blob_pixels) that do not reach the bottom row of the upper half are lights: a wall
+// always extends down through the horizon, a lamp is an island in the dark ceiling.
 // Option (appendix C, Ullman): keep only bright pixels whose local contrast
 // (I - m) / (I + m) against the mean m of their 8 neighbours' darker half exceeds a
 // threshold, which rejects broad reflections and keeps compact light sources.
@@ -20,8 +24,9 @@
 namespace lrnav {
 
 struct LightsParams {
-  int min_separation = 40;        // grey levels between the two cluster centres
+  int min_separation = 20;        // grey levels between the two cluster centres
   float max_bright_fraction = 0.35f;  // of the upper half's pixels
+  int max_blob_pixels = 0;        // largest light blob; 0: W * H / 48 (16 at 32x24)
   bool ullman_contrast = false;   // appendix C local-contrast test
   float min_local_contrast = 0.1f;
 };

@@ -1,17 +1,22 @@
 // SPDX-License-Identifier: MIT
 // Heading measure 3: aggregate Sobel phase (section 3.3), refined.
-// The dissertation sums the gradient phase phi(x, y) over each vertical slice and takes the
-// column where the phases of the left and right sides balance (argmin AP(x)). The cue is that
-// the edges of a corridor point down its length, i.e. towards the vanishing point. We use the
-// same Sobel phases, but let each edge pixel say where its edge line meets the horizon row
-// y_h (the camera is level): with gradient (gx, gy) at (x, y) the edge direction is
-// (-gy, gx), so
-//   x_h = x + (y_h - y) * (-gy / gx),
-// and the column is the peak of the histogram of x_h weighted by the gradient magnitude
-// (a vote in which the left and right edges balance exactly at the corridor's centre).
-// Near-vertical edges (door frames: they carry no heading), near-horizontal edges and pixels
-// within 1.5 rows of the horizon (unstable intersection) do not vote. The peak is refined by
-// a parabola on the [1 2 1]-smoothed vote histogram (docs/algorithms/heading.md).
+// The dissertation sums the Sobel gradient phase phi(x, y) over each vertical slice and takes
+// the column where the phases of the left and right sides balance (argmin AP(x)): the edges
+// of a corridor point down its length, towards the vanishing point. We keep the cue (Sobel
+// phases, aggregated over the frame) but aggregate them by how well they agree with each
+// candidate centre column xv on the horizon row y_h (the camera is level):
+//   1. Sobel (gx, gy) at every interior pixel; the edge orientation is taken from the 3x3
+//      structure tensor J = sum [gx^2, gx gy; gx gy, gy^2] (phase 0.5 atan2(2Jxy, Jxx - Jyy),
+//      far steadier than one pixel's phase on a 32x24 frame), its coherence
+//      c = sqrt((Jxx - Jyy)^2 + 4 Jxy^2) / (Jxx + Jyy) in [0, 1].
+//   2. Edge pixels: |g| >= max(30, 0.15 max |g|); near-vertical edges (within 15 deg: door
+//      frames, no heading information), near-horizontal ones (within 10 deg) and pixels
+//      within 1.5 rows of the horizon are left out.
+//   3. AP(xv) = sum_edge |g| c k(sin a), a the angle between the edge direction and the ray
+//      from the pixel to (xv, y_h), k(s) = max(0, 1 - (s / s0)^2), s0 = sin 12 deg.
+//   4. Column = argmax AP over a 1-pixel grid, refined on a 0.125-pixel grid within +-1 pixel
+//      and by a parabola. Confidence = the share of edge weight that agrees at the peak.
+// docs/algorithms/heading.md explains why this replaces the slice sum.
 #pragma once
 
 #include <array>
@@ -22,10 +27,20 @@
 
 namespace lrnav {
 
-// Vote histogram over columns -0.5 .. W-0.5 in half-pixel cells (2W cells, cell j centred
-// at column (j - 0.5) / 2). Returns the total vote weight.
+// The edge pixels that vote: position, unit edge direction, weight. At most W * H.
 template <int W, int H>
-float phase_votes(const Frame<W, H>& f, float horizon_row, std::array<float, 2 * W>& votes);
+struct PhaseEdges {
+  std::array<float, W * H> x{}, y{}, dx{}, dy{}, w{};
+  int n = 0;
+  float total = 0.0f;
+};
+
+template <int W, int H>
+void phase_edges(const Frame<W, H>& f, float horizon_row, PhaseEdges<W, H>& e);
+
+// AP(xv) for a candidate column xv (W-pixel coordinates).
+template <int W, int H>
+float phase_score(const PhaseEdges<W, H>& e, float horizon_row, float xv);
 
 // horizon_row in W x H pixel coordinates; (H - 1) / 2 for a level camera.
 template <int W, int H>

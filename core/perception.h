@@ -12,6 +12,7 @@
 #include "core/calibration.h"
 #include "core/column_estimate.h"
 #include "core/frame.h"
+#include "core/gate.h"
 #include "core/kalman_filter.h"
 #include "core/measure_id.h"
 #include "core/measure_lights.h"
@@ -74,9 +75,7 @@ class Perception {
   PerceptionOutput out_{};
   bool initialised_ = false;
   // Gate, filter and distance-measure state.
-  float gate_reference_entropy_ = 0.0f;  // entropy of the last fully processed frame
-  float gate_first_entropy_ = 0.0f;      // entropy of the corridor's first frame
-  bool gate_has_reference_ = false;
+  Gate gate_{};
   int64_t last_t_us_ = 0;                // time of the last frame the filter saw
   bool has_last_t_ = false;
   Frame<W, H> prev_frame_{};             // last fully processed frame (distance measures)

@@ -1,8 +1,235 @@
 // SPDX-License-Identifier: MIT
+// lrnav eval DIR...: replays labelled sequences with the facts of their meta.json and scores
+// them against truth.csv (issue 2). Output: one CSV row per (set, quantity, metric), so
+// that new quantities (lateral position, width, other resolutions) are new rows, not new
+// columns:  set,group,quantity,metric,value
+//   quantity: col_entropy .. col_lights (calibrated per-measure heading), heading_raw
+//   (fused per frame), heading (filtered), dist_ttc, dist_jeffrey, dist_entropy, distance
+//   (filtered), proc; metric: n, coverage_pct, mae, p95, sign_ok_pct, sign_n, median_rel.
+// Rows of set "ALL" pool the frames of every set of a group (drive, orientation, hard, ...).
+// --check compares the pooled figures with issue 2's targets and exits 1 when one fails.
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <memory>
+
+#include "firmware/args.h"
 #include "firmware/commands.h"
+#include "firmware/dataset.h"
+#include "firmware/eval_metrics.h"
+#include "firmware/replay_session.h"
 
 namespace lrnav::fw {
 
-int cmd_eval(int, char**) { return not_available("eval", 2); }
+namespace {
+
+constexpr double kSignMinYaw = 5.0;
+constexpr double kDistLo = 1.5, kDistHi = 10.0;
+
+struct SetScore {
+  std::string name, group;
+  std::map<std::string, ErrorStats> q;  // by quantity
+  double proc_us_sum = 0;
+  size_t proc_n = 0;
+};
+
+const char* kQuantities[] = {"col_entropy", "col_symmetry", "col_phase", "col_vp", "col_lights",
+                             "heading_raw", "heading",      "dist_ttc",  "dist_jeffrey", "dist_entropy",
+                             "distance"};
+
+std::string group_of(const std::string& name, const SetMeta& m) {
+  if (name.rfind("hard_", 0) == 0) return "hard";
+  return m.kind.empty() ? "other" : m.kind;
+}
+
+void score(const std::vector<FrameRecord>& recs, const TruthTable& t, SetScore& s) {
+  const int cyaw = t.column("yaw_deg"), cdist = t.column("dist_to_end_m"), cframe = t.column("frame");
+  for (size_t r = 0; r < t.rows.size(); ++r) {
+    const double fr = cframe >= 0 ? t.at(r, cframe) : static_cast<double>(r);
+    if (!(fr >= 0) || static_cast<size_t>(fr) >= recs.size()) continue;
+    const FrameRecord& rec = recs[static_cast<size_t>(fr)];
+    const PerceptionOutput& o = rec.out;
+    const bool ok = rec.read_ok && o.valid;
+    const double yaw = t.at(r, cyaw), dist = t.at(r, cdist);
+    if (std::isfinite(yaw)) {
+      for (int i = 0; i < kHeadingMeasures; ++i) {
+        ErrorStats& e = s.q[kQuantities[i]];
+        ++e.frames;
+        if (ok && o.col[i].valid) {
+          e.add(o.col_heading_deg[i], yaw);
+          if (std::fabs(yaw) >= kSignMinYaw) e.add_sign(o.col_heading_deg[i], yaw);
+        }
+      }
+      ErrorStats& raw = s.q["heading_raw"];
+      ++raw.frames;
+      if (ok && o.heading_raw_valid) {
+        raw.add(o.heading_raw_deg, yaw);
+        if (std::fabs(yaw) >= kSignMinYaw) raw.add_sign(o.heading_raw_deg, yaw);
+      }
+      ErrorStats& filt = s.q["heading"];
+      ++filt.frames;
+      if (ok && o.heading_valid) {
+        filt.add(o.heading_deg, yaw);
+        if (std::fabs(yaw) >= kSignMinYaw) filt.add_sign(o.heading_deg, yaw);
+      }
+    }
+    if (std::isfinite(dist) && dist >= kDistLo && dist <= kDistHi) {
+      for (int k = 0; k < kDistanceMeasures; ++k) {
+        ErrorStats& e = s.q[kQuantities[kHeadingMeasures + 2 + k]];
+        ++e.frames;
+        if (ok && o.dist_valid[k]) e.add_rel(o.dist_m[k], dist);
+      }
+      ErrorStats& e = s.q["distance"];
+      ++e.frames;
+      if (ok && o.distance_valid) e.add_rel(o.distance_m, dist);
+    }
+    if (rec.read_ok && !o.gated) {
+      s.proc_us_sum += rec.proc_us;
+      ++s.proc_n;
+    }
+  }
+}
+
+void print_set(std::FILE* f, const SetScore& s) {
+  for (const char* qn : kQuantities) {
+    auto it = s.q.find(qn);
+    if (it == s.q.end() || it->second.frames == 0) continue;
+    const ErrorStats& e = it->second;
+    const bool dist = std::strncmp(qn, "dist", 4) == 0;
+    const char* g = s.group.c_str();
+    const char* n = s.name.c_str();
+    std::fprintf(f, "%s,%s,%s,n,%zu\n", n, g, qn, e.abs_err.size());
+    std::fprintf(f, "%s,%s,%s,coverage_pct,%.1f\n", n, g, qn,
+                 100.0 * static_cast<double>(e.abs_err.size()) / static_cast<double>(e.frames));
+    if (e.abs_err.empty()) continue;
+    std::fprintf(f, "%s,%s,%s,mae,%.3f\n", n, g, qn, e.mae());
+    std::fprintf(f, "%s,%s,%s,p95,%.3f\n", n, g, qn, e.p95());
+    if (dist) {
+      std::fprintf(f, "%s,%s,%s,median_rel,%.4f\n", n, g, qn, e.median_rel());
+    } else if (e.sign_n > 0) {
+      std::fprintf(f, "%s,%s,%s,sign_ok_pct,%.2f\n", n, g, qn, e.sign_pct());
+      std::fprintf(f, "%s,%s,%s,sign_n,%zu\n", n, g, qn, e.sign_n);
+    }
+  }
+  if (s.proc_n > 0)
+    std::fprintf(f, "%s,%s,proc,mean_us,%.1f\n", s.name.c_str(), s.group.c_str(),
+                 s.proc_us_sum / static_cast<double>(s.proc_n));
+}
+
+bool check_targets(const std::map<std::string, SetScore>& all) {
+  bool pass = true;
+  auto need = [&](bool ok, const char* what, double v) {
+    std::fprintf(stderr, "lrnav eval: %s %s: %.3f\n", ok ? "PASS" : "FAIL", what, v);
+    pass = pass && ok;
+  };
+  if (auto d = all.find("drive"); d != all.end()) {
+    const auto& q = d->second.q;
+    if (auto h = q.find("heading"); h != q.end()) {
+      need(h->second.mae() <= 1.5, "drive filtered heading MAE <= 1.5 deg", h->second.mae());
+      need(h->second.p95() <= 4.0, "drive filtered heading p95 <= 4 deg", h->second.p95());
+      need(h->second.sign_pct() >= 98.0, "drive filtered heading sign >= 98% (|yaw| >= 5)", h->second.sign_pct());
+    }
+    if (auto h = q.find("distance"); h != q.end())
+      need(h->second.median_rel() <= 0.20, "drive filtered distance median rel. error <= 0.20 (1.5-10 m)",
+           h->second.median_rel());
+  }
+  if (auto o = all.find("orientation"); o != all.end()) {
+    const auto& q = o->second.q;
+    if (auto h = q.find("heading_raw"); h != q.end()) {
+      need(h->second.mae() <= 3.0, "orientation fused heading MAE <= 3 deg", h->second.mae());
+      need(h->second.sign_pct() >= 98.0, "orientation fused heading sign >= 98% (|yaw| >= 5)", h->second.sign_pct());
+    }
+  }
+  return pass;
+}
+
+}  // namespace
+
+int cmd_eval(int argc, char** argv) {
+  Args a("eval", "DIR... [options]");
+  a.option("--calib", "FILE", "calibration file (default: built-in 56 deg calibration)");
+  a.flag("--no-gate", "process every frame (disable the rapid-perception gate)");
+  a.option("--csv", "FILE", "write the scores here instead of stdout");
+  a.option("--frames", "FILE", "also write every set's replay CSV rows, with the set name and truth");
+  a.flag("--per-set-only", "omit the pooled ALL rows");
+  a.flag("--check", "exit 1 when a pooled figure misses issue 2's accuracy targets");
+  if (!a.parse(argc, argv)) return a.help_requested() ? 0 : 2;
+  if (a.positional().empty()) {
+    std::fprintf(stderr, "lrnav eval: expected at least one DIR (see 'lrnav eval --help')\n");
+    return 2;
+  }
+  ReplayOptions base;
+  base.perception.gate_enabled = !a.has("--no-gate");
+  std::string err;
+  if (a.has("--calib") && !load_calibration(a.value("--calib"), base.calibration, err)) {
+    std::fprintf(stderr, "lrnav eval: %s\n", err.c_str());
+    return 2;
+  }
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(nullptr, &std::fclose), frames(nullptr, &std::fclose);
+  std::FILE* out = stdout;
+  if (a.has("--csv")) {
+    file.reset(std::fopen(a.value("--csv"), "w"));
+    if (!file) { std::fprintf(stderr, "lrnav eval: cannot write %s: %s\n", a.value("--csv"), std::strerror(errno)); return 2; }
+    out = file.get();
+  }
+  if (a.has("--frames")) {
+    frames.reset(std::fopen(a.value("--frames"), "w"));
+    if (!frames) { std::fprintf(stderr, "lrnav eval: cannot write %s: %s\n", a.value("--frames"), std::strerror(errno)); return 2; }
+  }
+  std::fprintf(out, "set,group,quantity,metric,value\n");
+  std::map<std::string, SetScore> pooled;
+  bool frames_header = false;
+  for (const std::string& dir : a.positional()) {
+    SetMeta meta;
+    TruthTable truth;
+    if (!read_meta(dir, meta, err) || !read_truth(dir + "/truth.csv", truth, err)) {
+      std::fprintf(stderr, "lrnav eval: %s\n", err.c_str());
+      return 2;
+    }
+    ReplayOptions opt = base;
+    opt.perception.hfov_deg = static_cast<float>(meta.hfov_deg);
+    opt.fps = meta.fps;
+    opt.speed_mps = meta.speed_mps;
+    std::vector<FrameRecord> recs;
+    if (!replay_dir(dir, opt, recs, err).ok()) {
+      std::fprintf(stderr, "lrnav eval: %s\n", err.c_str());
+      return 2;
+    }
+    SetScore s;
+    s.name = set_name(dir);
+    s.group = group_of(s.name, meta);
+    score(recs, truth, s);
+    print_set(out, s);
+    if (frames) {
+      const int cyaw = truth.column("yaw_deg"), cdist = truth.column("dist_to_end_m");
+      if (!frames_header) {
+        std::fputs("set,yaw_deg,dist_to_end_m,", frames.get());
+        write_replay_header(frames.get());
+        frames_header = true;
+      }
+      for (size_t k = 0; k < recs.size(); ++k) {
+        const double y = truth.at(k, cyaw), d = truth.at(k, cdist);
+        std::fprintf(frames.get(), "%s,", s.name.c_str());
+        if (std::isfinite(y)) std::fprintf(frames.get(), "%.4f", y);
+        std::fputc(',', frames.get());
+        if (std::isfinite(d)) std::fprintf(frames.get(), "%.4f", d);
+        std::fputc(',', frames.get());
+        write_replay_row(frames.get(), k, recs[k]);
+      }
+    }
+    SetScore& p = pooled[s.group];
+    p.name = "ALL";
+    p.group = s.group;
+    for (auto& [k, v] : s.q) p.q[k].merge(v);
+    p.proc_us_sum += s.proc_us_sum;
+    p.proc_n += s.proc_n;
+  }
+  if (!a.has("--per-set-only"))
+    for (const auto& [g, p] : pooled) print_set(out, p);
+  std::fflush(out);
+  if (a.has("--check") && !check_targets(pooled)) return 1;
+  return 0;
+}
 
 }  // namespace lrnav::fw

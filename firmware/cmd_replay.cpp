@@ -1,8 +1,72 @@
 // SPDX-License-Identifier: MIT
+// lrnav replay DIR: offline perception over an image sequence, one CSV row per frame (issue 2).
+#include <cstdio>
+#include <cstring>
+#include <memory>
+
+#include "firmware/args.h"
 #include "firmware/commands.h"
+#include "firmware/replay_session.h"
 
 namespace lrnav::fw {
 
-int cmd_replay(int, char**) { return not_available("replay", 2); }
+int cmd_replay(int argc, char** argv) {
+  Args a("replay", "DIR [options]");
+  a.option("--hfov", "DEG", "horizontal field of view", "56");
+  a.option("--fps", "HZ", "frame rate of the sequence", "4");
+  a.option("--speed", "M_PER_S", "forward speed of the robot", "0.4");
+  a.option("--calib", "FILE", "calibration file (default: built-in 56 deg calibration)");
+  a.flag("--no-gate", "process every frame (disable the rapid-perception gate)");
+  a.option("--csv", "FILE", "write the CSV here instead of stdout");
+  a.option("--decimate", "MODE", "pick (default, no smoothing) or area", "pick");
+  if (!a.parse(argc, argv)) return a.help_requested() ? 0 : 2;
+  if (a.positional().size() != 1) {
+    std::fprintf(stderr, "lrnav replay: expected exactly one DIR (see 'lrnav replay --help')\n");
+    return 2;
+  }
+  ReplayOptions opt;
+  double hfov = 0, fps = 0, speed = 0;
+  if (!a.get_double("--hfov", 10.0, 170.0, hfov) || !a.get_double("--fps", 0.01, 1000.0, fps) ||
+      !a.get_double("--speed", 0.0, 10.0, speed))
+    return 2;
+  const std::string mode = a.value("--decimate");
+  if (mode == "pick") opt.mode = DecimateMode::pick;
+  else if (mode == "area") opt.mode = DecimateMode::area;
+  else {
+    std::fprintf(stderr, "lrnav replay: --decimate must be 'pick' or 'area', not '%s'\n", mode.c_str());
+    return 2;
+  }
+  opt.fps = fps;
+  opt.speed_mps = speed;
+  opt.perception.hfov_deg = static_cast<float>(hfov);
+  opt.perception.gate_enabled = !a.has("--no-gate");
+  std::string err;
+  if (a.has("--calib") && !load_calibration(a.value("--calib"), opt.calibration, err)) {
+    std::fprintf(stderr, "lrnav replay: %s\n", err.c_str());
+    return 2;
+  }
+  std::vector<FrameRecord> recs;
+  if (!replay_dir(a.positional()[0], opt, recs, err).ok()) {
+    std::fprintf(stderr, "lrnav replay: %s\n", err.c_str());
+    return 2;
+  }
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(nullptr, &std::fclose);
+  std::FILE* out = stdout;
+  if (a.has("--csv")) {
+    file.reset(std::fopen(a.value("--csv"), "w"));
+    if (!file) {
+      std::fprintf(stderr, "lrnav replay: cannot write %s: %s\n", a.value("--csv"), std::strerror(errno));
+      return 2;
+    }
+    out = file.get();
+  }
+  write_replay_header(out);
+  for (size_t k = 0; k < recs.size(); ++k) write_replay_row(out, k, recs[k]);
+  if (std::fflush(out) != 0) {
+    std::fprintf(stderr, "lrnav replay: write error: %s\n", std::strerror(errno));
+    return 2;
+  }
+  return 0;
+}
 
 }  // namespace lrnav::fw

@@ -1,0 +1,238 @@
+// SPDX-License-Identifier: MIT
+#include "core/perception.h"
+
+#include <cmath>
+
+#include "core/frame_entropy.h"
+#include "core/frame_sizes.h"
+#include "core/frame_stats.h"
+#include "core/measure_entropy.h"
+#include "core/measure_entropy_diff.h"
+#include "core/measure_jeffrey.h"
+#include "core/measure_lights.h"
+#include "core/measure_phase.h"
+#include "core/measure_symmetry.h"
+#include "core/measure_ttc.h"
+#include "core/measure_vanishing_point.h"
+
+namespace lrnav {
+
+namespace {
+
+bool finite_positive(float v) { return std::isfinite(v) && v > 0.0f; }
+
+KalmanParams kalman_params_from(const Calibration& cal) {
+  KalmanParams k = table_5_1_params();
+  k.model = cal.model;
+  k.sigma_u_theta = cal.filter.sigma_u_theta;
+  k.sigma_u_d = cal.filter.sigma_u_d;
+  k.d0_m = cal.filter.d0_m;
+  k.sd_theta0 = cal.filter.sd_theta0;
+  k.sd_d0 = cal.filter.sd_d0;
+  k.gate_sigma = cal.filter.gate_sigma;
+  k.rel_sd = cal.rel_sd;
+  return k;
+}
+
+}  // namespace
+
+bool fuse_headings(const std::array<float, kHeadingMeasures>& heading_deg,
+                   const std::array<bool, kHeadingMeasures>& valid,
+                   const std::array<float, kHeadingMeasures>& weight,
+                   const std::array<float, kHeadingMeasures>& sigma_deg, float outlier_sigma,
+                   float outlier_floor_deg, float& fused, std::array<bool, kHeadingMeasures>& used) {
+  used.fill(false);
+  // Weighted median: sort the valid measures by heading (insertion sort of at most 5).
+  std::array<int, kHeadingMeasures> idx{};
+  int n = 0;
+  float wsum = 0.0f;
+  for (int i = 0; i < kHeadingMeasures; ++i) {
+    if (!valid[i] || !std::isfinite(heading_deg[i]) || !(weight[i] > 0.0f)) continue;
+    idx[n++] = i;
+    wsum += weight[i];
+  }
+  if (n == 0 || !(wsum > 0.0f)) return false;
+  for (int a = 1; a < n; ++a)
+    for (int b = a; b > 0 && heading_deg[idx[b]] < heading_deg[idx[b - 1]]; --b) {
+      const int t = idx[b]; idx[b] = idx[b - 1]; idx[b - 1] = t;
+    }
+  float median = heading_deg[idx[n - 1]];
+  float cum = 0.0f;
+  for (int a = 0; a < n; ++a) {
+    const float w = weight[idx[a]];
+    if (cum + w >= 0.5f * wsum) {
+      // Exactly half the weight on either side: midway between the two middle values.
+      if (cum + w == 0.5f * wsum && a + 1 < n) median = 0.5f * (heading_deg[idx[a]] + heading_deg[idx[a + 1]]);
+      else median = heading_deg[idx[a]];
+      break;
+    }
+    cum += w;
+  }
+  // Weighted mean of the measures that agree with the median.
+  float s = 0.0f, ws = 0.0f;
+  for (int a = 0; a < n; ++a) {
+    const int i = idx[a];
+    float gate = outlier_sigma * sigma_deg[i];
+    if (!(gate >= outlier_floor_deg)) gate = outlier_floor_deg;
+    if (std::fabs(heading_deg[i] - median) > gate) continue;
+    used[i] = true;
+    s += weight[i] * heading_deg[i];
+    ws += weight[i];
+  }
+  fused = ws > 0.0f ? s / ws : median;
+  return std::isfinite(fused);
+}
+
+template <int W, int H>
+Status Perception<W, H>::init(const PerceptionConfig& cfg, const Calibration& cal) {
+  initialised_ = false;
+  if (!(cfg.hfov_deg > 10.0f && cfg.hfov_deg < 170.0f)) return Errc::invalid_argument;
+  if (!(std::isfinite(cfg.gate_fraction) && cfg.gate_fraction >= 0.0f && cfg.gate_fraction < 1.0f))
+    return Errc::invalid_argument;
+  if (!std::isfinite(cfg.horizon_row) || cfg.horizon_row > static_cast<float>(H - 1))
+    return Errc::invalid_argument;
+  for (const LinearModel& m : cal.model) {
+    if (!std::isfinite(m.gain) || m.gain == 0.0f || !std::isfinite(m.offset) || !finite_positive(m.variance))
+      return Errc::invalid_argument;
+  }
+  if (!finite_positive(cal.filter.outlier_sigma) || !finite_positive(cal.filter.outlier_floor_deg))
+    return Errc::invalid_argument;
+  const KalmanParams kp = kalman_params_from(cal);
+  if (Status s = kf_.configure(kp); !s.ok()) return s;
+  cfg_ = cfg;
+  cal_ = cal;
+  GateParams gp;
+  gp.enabled = cfg.gate_enabled;
+  gp.threshold = cfg.gate_fraction;
+  gate_.set_params(gp);
+  cal_.hfov_deg = cfg.hfov_deg;
+  if (cfg_.horizon_row < 0.0f) cfg_.horizon_row = 0.5f * static_cast<float>(H - 1);
+  initialised_ = true;
+  reset();
+  return {};
+}
+
+template <int W, int H>
+void Perception<W, H>::reset() {
+  gate_.reset();
+  has_last_t_ = false;
+  has_prev_frame_ = false;
+  kf_.reset();
+  out_ = PerceptionOutput{};
+}
+
+template <int W, int H>
+const PerceptionOutput& Perception<W, H>::process(const Frame<W, H>& frame, int64_t t_us, float speed_mps) {
+  PerceptionOutput& o = out_;
+  o.valid = false;
+  o.gated = false;
+  o.heading_raw_valid = false;
+  for (ColumnEstimate& c : o.col) c = ColumnEstimate{};
+  o.col_used.fill(false);
+  o.col_heading_deg.fill(0.0f);
+  o.dist_valid.fill(false);
+  o.dist_m.fill(0.0f);
+  if (!initialised_) return o;
+
+  const FrameStats st = frame_stats(frame);
+  o.entropy = frame_entropy_bits(frame);
+  // dt since the last frame the filter saw; a clock step backwards counts as 0.
+  float dt = 0.0f;
+  if (has_last_t_ && t_us > last_t_us_) dt = static_cast<float>(t_us - last_t_us_) * 1e-6f;
+  if (!std::isfinite(speed_mps) || speed_mps < 0.0f) speed_mps = 0.0f;
+
+  const auto finish = [&] {
+    o.heading_deg = kf_.heading_deg();
+    o.distance_m = kf_.distance_m();
+    o.heading_sigma_deg = kf_.heading_sd_deg();
+    if (!std::isfinite(o.heading_deg)) o.heading_deg = 0.0f;
+    if (!std::isfinite(o.distance_m)) o.distance_m = 0.0f;
+    if (!std::isfinite(o.heading_sigma_deg)) o.heading_sigma_deg = 0.0f;
+  };
+
+  if (!informative(st)) {
+    // Black, saturated or uniform: measures invalid, filter untouched.
+    finish();
+    return o;
+  }
+
+  if (gate_.decide(o.entropy) == GateDecision::skip) {
+    o.gated = true;
+    kf_.step(dt, Observations{}, true);
+    last_t_us_ = t_us;
+    has_last_t_ = true;
+    o.valid = true;
+    finish();
+    return o;
+  }
+
+  // The five heading measures.
+  const float hr = cfg_.horizon_row;
+  o.col[index_of(MeasureId::col_entropy)] = measure_entropy(frame, st);
+  o.col[index_of(MeasureId::col_symmetry)] = measure_symmetry(frame, st);
+  o.col[index_of(MeasureId::col_phase)] = measure_phase(frame, st, hr);
+  o.col[index_of(MeasureId::col_vp)] = measure_vanishing_point(frame, st, hr);
+  o.col[index_of(MeasureId::col_lights)] = measure_lights(frame, st, cfg_.lights);
+
+  Observations z{};
+  std::array<float, kHeadingMeasures> psi{}, weight{}, sigma{};
+  std::array<bool, kHeadingMeasures> hv{};
+  for (int i = 0; i < kHeadingMeasures; ++i) {
+    const ColumnEstimate& c = o.col[i];
+    const LinearModel& m = cal_.model[i];
+    hv[i] = c.valid && std::isfinite(c.col);
+    if (!hv[i]) continue;
+    psi[i] = pinhole_heading_deg(c.col, cal_.hfov_deg);
+    o.col_heading_deg[i] = m.apply(psi[i]);
+    sigma[i] = std::sqrt(m.variance);
+    weight[i] = 1.0f / m.variance;
+  }
+  float fused = 0.0f;
+  o.heading_raw_valid = fuse_headings(o.col_heading_deg, hv, weight, sigma, cal_.filter.outlier_sigma,
+                                      cal_.filter.outlier_floor_deg, fused, o.col_used);
+  o.heading_raw_deg = o.heading_raw_valid ? fused : 0.0f;
+  for (int i = 0; i < kHeadingMeasures; ++i) {
+    z[i].valid = o.col_used[i];
+    z[i].value = psi[i];
+    z[i].weight = 1.0f;
+  }
+
+  // The three distance measures, against the last fully processed frame.
+  if (has_prev_frame_ && t_us > prev_frame_t_us_) {
+    const float fdt = static_cast<float>(t_us - prev_frame_t_us_) * 1e-6f;
+    const DistanceMeasure ttc = ttc_distance_m(measure_ttc(prev_frame_, frame, fdt), speed_mps);
+    const DistanceMeasure jd = measure_jeffrey(prev_frame_, frame);
+    const DistanceMeasure ed = measure_entropy_diff(prev_frame_, frame);
+    const DistanceMeasure dm[kDistanceMeasures] = {ttc, jd, ed};
+    for (int k = 0; k < kDistanceMeasures; ++k) {
+      const size_t i = static_cast<size_t>(kHeadingMeasures + k);
+      if (!dm[k].valid || !std::isfinite(dm[k].value)) continue;
+      const float metres = cal_.model[i].apply(dm[k].value);
+      if (!std::isfinite(metres)) continue;
+      o.dist_valid[k] = true;
+      o.dist_m[k] = metres;
+      z[i].valid = true;
+      z[i].value = dm[k].value;
+      z[i].weight = 1.0f;
+    }
+  }
+
+  kf_.step(dt, z, false);
+  last_t_us_ = t_us;
+  has_last_t_ = true;
+  prev_frame_ = frame;
+  prev_frame_t_us_ = t_us;
+  has_prev_frame_ = true;
+
+  o.valid = true;
+  o.heading_valid = o.heading_valid || o.heading_raw_valid;
+  o.distance_valid = o.distance_valid || o.dist_valid[0] || o.dist_valid[1] || o.dist_valid[2];
+  finish();
+  return o;
+}
+
+#define LRNAV_INSTANTIATE(W, H) template class Perception<W, H>;
+LRNAV_FOR_EACH_FRAME_SIZE(LRNAV_INSTANTIATE)
+#undef LRNAV_INSTANTIATE
+
+}  // namespace lrnav
