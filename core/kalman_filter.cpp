@@ -43,7 +43,7 @@ const char* kalman_params_problem(const KalmanParams& p) {
   }
   const float values[] = {p.sigma_u_theta, p.sigma_u_d, p.theta0_deg, p.theta_dot0, p.d0_m, p.d_dot0,
                           p.sd_theta0, p.sd_theta_dot0, p.sd_d0, p.sd_d_dot0, p.gate_sigma,
-                          p.min_variance, p.max_variance, p.max_dt_s};
+                          p.max_abs_measurement, p.min_variance, p.max_variance, p.max_dt_s};
   for (float v : values) {
     if (!finite(v)) return "a filter parameter is not finite";
   }
@@ -54,6 +54,7 @@ const char* kalman_params_problem(const KalmanParams& p) {
   if (!(p.min_variance > 0.0f) || !(p.max_variance > p.min_variance))
     return "need 0 < min_variance < max_variance";
   if (!(p.max_dt_s > 0.0f)) return "max_dt_s must be positive";
+  if (!(p.max_abs_measurement > 0.0f)) return "max_abs_measurement must be positive";
   return nullptr;
 }
 
@@ -145,7 +146,7 @@ int KalmanFilter::update(const Observations& z) {
     const float scale = std::fmax(std::fabs(x_(k)), std::fabs(y));
     const float rel = p_.rel_sd[i] * scale;
     const float r = (m.variance + rel * rel) / w;
-    if (!finite(y) || !finite(r) || !(r > 0.0f)) continue;
+    if (!finite(y) || std::fabs(y) > p_.max_abs_measurement || !finite(r) || !(r > 0.0f)) continue;
     const bool gate_on = p_.gate_sigma > 0.0f;
     const float saved_gate = p_.gate_sigma;
     // After too many consecutive rejections, accept one to recover from a wrong state.

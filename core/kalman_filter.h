@@ -67,6 +67,8 @@ struct KalmanParams {
   float min_variance = 1e-6f;
   float max_variance = 1e6f;
   float max_dt_s = 5.0f;
+  // A measurement mapped to more than this in magnitude (deg or m) is nonsense and dropped.
+  float max_abs_measurement = 1e4f;
 };
 
 // The documented defaults: Table 5.1's residual variances (heading rows in deg^2 as the

@@ -1,0 +1,270 @@
+// SPDX-License-Identifier: MIT
+// Kalman filter of chapter 5 / appendix B: convergence, dropped and non-finite
+// measurements, gated prediction, agreement with a batch double-precision update, and a
+// covariance that stays finite and positive over 1e5 steps.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "core/kalman_filter.h"
+
+namespace lrnav {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// Models with non-trivial gains: raw = (state - offset) / gain.
+KalmanParams test_params() {
+  KalmanParams p = table_5_1_params();
+  for (size_t i = 0; i < p.model.size(); ++i) {
+    p.model[i].gain = (i % 2 == 0) ? -1.7f : 0.6f;
+    p.model[i].offset = static_cast<float>(i) - 3.0f;
+    p.model[i].variance = i < kHeadingMeasures ? 9.0f : 0.5f;
+  }
+  return p;
+}
+
+float raw_of(const LinearModel& m, float state) { return (state - m.offset) / m.gain; }
+
+void expect_well_formed(const KalmanFilter& kf) {
+  ASSERT_TRUE(kf.state().allFinite());
+  ASSERT_TRUE(kf.covariance().allFinite());
+  const KalmanFilter::Mat4& P = kf.covariance();
+  ASSERT_LT((P - P.transpose()).cwiseAbs().maxCoeff(), 1e-3f * (1.0f + P.cwiseAbs().maxCoeff()));
+  for (int i = 0; i < 4; ++i) ASSERT_GT(P(i, i), 0.0f);
+}
+
+TEST(KalmanFilter, DefaultsAreTable51) {
+  const KalmanParams p = table_5_1_params();
+  EXPECT_FLOAT_EQ(p.model[index_of(MeasureId::col_lights)].variance, 15.0f);
+  EXPECT_FLOAT_EQ(p.model[index_of(MeasureId::col_entropy)].variance, 31.0f);
+  EXPECT_FLOAT_EQ(p.model[index_of(MeasureId::col_symmetry)].variance, 31.0f);
+  EXPECT_FLOAT_EQ(p.model[index_of(MeasureId::col_vp)].variance, 30.0f);
+  EXPECT_FLOAT_EQ(p.model[index_of(MeasureId::col_phase)].variance, 57.0f);
+  EXPECT_FLOAT_EQ(p.model[index_of(MeasureId::dist_ttc)].variance, 0.24f);
+  EXPECT_FLOAT_EQ(p.model[index_of(MeasureId::dist_jeffrey)].variance, 8350.0f);
+  EXPECT_FLOAT_EQ(p.sigma_u_theta, 0.03f);
+  KalmanFilter kf;
+  EXPECT_FLOAT_EQ(kf.heading_deg(), 0.0f);  // eq. 5.13
+  EXPECT_FLOAT_EQ(kf.distance_m(), 15.0f);
+  EXPECT_FLOAT_EQ(kf.state()(KalmanFilter::kDistDot), -0.4f);
+  EXPECT_TRUE(validate(p).ok());
+}
+
+TEST(KalmanFilter, ConvergesOnConstantVelocityData) {
+  KalmanParams p = test_params();
+  p.sigma_u_theta = 0.5f;
+  KalmanFilter kf(p);
+  std::mt19937 rng(1);
+  const float dt = 0.25f;
+  const float theta_rate = 1.2f, speed = 0.4f;  // deg/s, m/s
+  float theta = -6.0f, d = 25.0f;
+  for (int k = 0; k < 240; ++k) {
+    if (k > 0) {
+      theta += theta_rate * dt;
+      d -= speed * dt;
+    }
+    Observations z{};
+    for (size_t i = 0; i < z.size(); ++i) {
+      std::normal_distribution<float> noise(0.0f, std::sqrt(p.model[i].variance));
+      const float truth = i < kHeadingMeasures ? theta : d;
+      z[i] = Observation{raw_of(p.model[i], truth + noise(rng)), 1.0f, true};
+    }
+    kf.step(k ? dt : 0.0f, z, false);
+    expect_well_formed(kf);
+  }
+  EXPECT_NEAR(kf.heading_deg(), theta, 1.0f);
+  EXPECT_NEAR(kf.state()(KalmanFilter::kThetaDot), theta_rate, 0.3f);
+  EXPECT_NEAR(kf.distance_m(), d, 0.3f);
+  EXPECT_NEAR(kf.state()(KalmanFilter::kDistDot), -speed, 0.05f);
+  EXPECT_LT(kf.heading_sd_deg(), 1.5f);
+}
+
+TEST(KalmanFilter, InvalidMeasurementsAreIgnored) {
+  KalmanFilter kf(test_params());
+  const KalmanFilter::Vec4 x0 = kf.state();
+  const KalmanFilter::Mat4 p0 = kf.covariance();
+  Observations z{};
+  for (auto& o : z) o = Observation{1e6f, 1.0f, false};  // wild values, but flagged invalid
+  EXPECT_EQ(kf.update(z), 0);
+  EXPECT_EQ(kf.state(), x0);
+  EXPECT_EQ(kf.covariance(), p0);
+  // zero or negative weight drops a measurement too
+  for (auto& o : z) o = Observation{1e6f, 0.0f, true};
+  EXPECT_EQ(kf.update(z), 0);
+  z[0].weight = -1.0f;
+  EXPECT_EQ(kf.update(z), 0);
+  EXPECT_EQ(kf.state(), x0);
+}
+
+TEST(KalmanFilter, NonFiniteInputIsRejected) {
+  KalmanFilter kf(test_params());
+  const KalmanFilter::Vec4 x0 = kf.state();
+  Observations z{};
+  z[0] = Observation{kNaN, 1.0f, true};
+  z[1] = Observation{kInf, 1.0f, true};
+  z[5] = Observation{-kInf, 1.0f, true};
+  z[6] = Observation{1.0f, kNaN, true};
+  z[7] = Observation{3.0e38f, 1.0f, true};  // finite, but no distance is 1e38 m
+  z[2] = Observation{1e6f, 1.0f, true};     // nor a heading 1e6 degrees
+  EXPECT_EQ(kf.update(z), 0);
+  EXPECT_EQ(kf.state(), x0);
+  kf.predict(kNaN);
+  kf.predict(-1.0f);
+  kf.predict(kInf);
+  EXPECT_EQ(kf.state(), x0);
+  expect_well_formed(kf);
+  EXPECT_EQ(kf.nonfinite_resets(), 0u);
+}
+
+TEST(KalmanFilter, GatedFramesOnlyPredict) {
+  KalmanFilter kf(test_params());
+  Observations z{};
+  for (size_t i = 0; i < z.size(); ++i) z[i] = Observation{raw_of(kf.params().model[i], 100.0f), 1.0f, true};
+  const KalmanFilter::Vec4 x0 = kf.state();
+  const float p_dd = kf.covariance()(KalmanFilter::kDist, KalmanFilter::kDist);
+  EXPECT_EQ(kf.step(0.5f, z, /*gated=*/true), 0);
+  EXPECT_FLOAT_EQ(kf.distance_m(), x0(KalmanFilter::kDist) + 0.5f * x0(KalmanFilter::kDistDot));
+  EXPECT_FLOAT_EQ(kf.heading_deg(), x0(KalmanFilter::kTheta) + 0.5f * x0(KalmanFilter::kThetaDot));
+  EXPECT_GT(kf.covariance()(KalmanFilter::kDist, KalmanFilter::kDist), p_dd);  // uncertainty grows
+  EXPECT_EQ(kf.step(0.5f, z, /*gated=*/false), kMeasures);                // processed frame updates
+  EXPECT_GT(kf.distance_m(), x0(KalmanFilter::kDist));
+}
+
+TEST(KalmanFilter, SequentialUpdateEqualsBatchUpdateInDouble) {
+  // Eqs. B.14-B.16 with the full 8x4 observation matrix on the raw scale, in double.
+  KalmanParams p = test_params();
+  KalmanFilter kf(p);
+  kf.predict(0.25f);
+  using Mat4d = Eigen::Matrix<double, 4, 4>;
+  using Vec4d = Eigen::Matrix<double, 4, 1>;
+  const Mat4d P = kf.covariance().cast<double>();
+  const Vec4d x = kf.state().cast<double>();
+  Eigen::Matrix<double, 8, 4> M = Eigen::Matrix<double, 8, 4>::Zero();
+  Eigen::Matrix<double, 8, 8> R = Eigen::Matrix<double, 8, 8>::Zero();
+  Eigen::Matrix<double, 8, 1> y, c;
+  Observations z{};
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-5.0f, 5.0f);
+  for (int i = 0; i < 8; ++i) {
+    const LinearModel& m = p.model[static_cast<size_t>(i)];
+    // distances stay positive: the filter clamps d at 0, a deliberate non-linearity
+    const float v = i < kHeadingMeasures ? u(rng) : raw_of(m, 6.0f + u(rng));
+    z[static_cast<size_t>(i)] = Observation{v, 1.0f, true};
+    // raw v = (state - offset) / gain  <=>  v = M x + c with M = 1/gain, c = -offset/gain
+    M(i, i < kHeadingMeasures ? 0 : 2) = 1.0 / m.gain;
+    c(i) = -static_cast<double>(m.offset) / m.gain;
+    R(i, i) = static_cast<double>(m.variance) / (static_cast<double>(m.gain) * m.gain);
+    y(i) = z[static_cast<size_t>(i)].value;
+  }
+  const Eigen::Matrix<double, 8, 8> S = M * P * M.transpose() + R;
+  const Eigen::Matrix<double, 4, 8> K = P * M.transpose() * S.inverse();
+  const Vec4d x1 = x + K * (y - M * x - c);
+  const Mat4d P1 = (Mat4d::Identity() - K * M) * P;
+  EXPECT_EQ(kf.update(z), kMeasures);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(kf.state()(i), x1(i), 1e-4 * (1.0 + std::fabs(x1(i)))) << i;
+    for (int j = 0; j < 4; ++j) EXPECT_NEAR(kf.covariance()(i, j), P1(i, j), 1e-4 * (1.0 + std::fabs(P1(i, j))));
+  }
+  // and the observation matrix the filter reports is that M
+  const KalmanFilter::ObsMatrix m = kf.observation_matrix();
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 4; ++j) EXPECT_NEAR(m(i, j), M(i, j), 1e-6);
+}
+
+TEST(KalmanFilter, CovarianceStaysFiniteOver1e5Steps) {
+  KalmanParams p = test_params();
+  p.rel_sd[index_of(MeasureId::dist_ttc)] = 0.4f;
+  p.gate_sigma = 3.0f;
+  KalmanFilter kf(p);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::normal_distribution<float> n(0.0f, 1.0f);
+  for (int k = 0; k < 100000; ++k) {
+    Observations z{};
+    for (size_t i = 0; i < z.size(); ++i) {
+      const float r = u(rng);
+      // mostly sensible, sometimes wild, sometimes invalid
+      const float v = r < 0.05f ? 1e7f * n(rng) : 20.0f * n(rng);
+      z[i] = Observation{v, u(rng), r > 0.2f};
+    }
+    const float dt = u(rng) < 0.01f ? 100.0f : 0.25f * u(rng);
+    kf.step(dt, z, u(rng) < 0.5f);
+    if (k % 1000 == 0 || k == 99999) {
+      expect_well_formed(kf);
+      ASSERT_LE(kf.covariance().maxCoeff(), p.max_variance * 1.0001f);
+    }
+  }
+  expect_well_formed(kf);
+}
+
+TEST(KalmanFilter, LongPredictionWithoutMeasurementsStaysBounded) {
+  KalmanFilter kf(test_params());
+  for (int k = 0; k < 100000; ++k) kf.predict(0.25f);
+  expect_well_formed(kf);
+  EXPECT_GE(kf.distance_m(), 0.0f);  // clamped at the end wall
+  EXPECT_LE(kf.covariance().maxCoeff(), kf.params().max_variance * 1.0001f);
+}
+
+TEST(KalmanFilter, InnovationGateRejectsOutliersButRecovers) {
+  KalmanParams p = test_params();
+  p.gate_sigma = 3.0f;
+  p.max_rejections = 4;
+  p.sd_d0 = 0.5f;
+  KalmanFilter kf(p);
+  const size_t ttc = index_of(MeasureId::dist_ttc);
+  Observations z{};
+  z[ttc] = Observation{raw_of(p.model[ttc], 40.0f), 1.0f, true};  // 25 m from the prediction
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(kf.update(z), 0);
+  EXPECT_EQ(kf.gate_rejections(), 4u);
+  EXPECT_FLOAT_EQ(kf.distance_m(), 15.0f);
+  EXPECT_EQ(kf.update(z), 1);  // after max_rejections the measure is heard again
+  EXPECT_GT(kf.distance_m(), 15.0f);
+}
+
+TEST(KalmanFilter, ConfigureRejectsBadParametersAndKeepsTheOldOnes) {
+  KalmanFilter kf;
+  KalmanParams bad = table_5_1_params();
+  bad.model[2].variance = 0.0f;
+  EXPECT_EQ(kf.configure(bad).code, Errc::invalid_argument);
+  EXPECT_NE(kalman_params_problem(bad), nullptr);
+  bad = table_5_1_params();
+  bad.model[6].gain = 0.0f;
+  EXPECT_FALSE(validate(bad).ok());
+  bad = table_5_1_params();
+  bad.sigma_u_d = kNaN;
+  EXPECT_FALSE(validate(bad).ok());
+  bad = table_5_1_params();
+  bad.rel_sd[5] = -1.0f;
+  EXPECT_FALSE(validate(bad).ok());
+  bad = table_5_1_params();
+  bad.min_variance = 10.0f;
+  bad.max_variance = 1.0f;
+  EXPECT_FALSE(validate(bad).ok());
+  EXPECT_FLOAT_EQ(kf.params().model[2].variance, 57.0f);  // col_phase, unchanged
+  KalmanFilter fallback(bad);  // an invalid set at construction falls back to Table 5.1
+  EXPECT_TRUE(validate(fallback.params()).ok());
+}
+
+TEST(KalmanFilter, ResetDistanceKeepsHeading) {
+  KalmanParams p = test_params();
+  KalmanFilter kf(p);
+  Observations z{};
+  for (size_t i = 0; i < z.size(); ++i) z[i] = Observation{raw_of(p.model[i], i < 5 ? 8.0f : 3.0f), 1.0f, true};
+  for (int k = 0; k < 20; ++k) kf.step(0.25f, z, false);
+  const float theta = kf.heading_deg();
+  kf.reset_distance();
+  EXPECT_FLOAT_EQ(kf.heading_deg(), theta);
+  EXPECT_FLOAT_EQ(kf.distance_m(), p.d0_m);
+  EXPECT_FLOAT_EQ(kf.distance_sd_m(), p.sd_d0);
+  EXPECT_FLOAT_EQ(kf.covariance()(KalmanFilter::kTheta, KalmanFilter::kDist), 0.0f);
+  kf.reset();
+  EXPECT_FLOAT_EQ(kf.heading_deg(), p.theta0_deg);
+}
+
+}  // namespace
+}  // namespace lrnav
