@@ -45,7 +45,8 @@ TwoMeans two_means(const Frame<W, H>& f, int rows) {
 }
 
 template <int W, int H>
-ColumnEstimate measure_lights(const Frame<W, H>& f, const FrameStats& st, const LightsParams& p) {
+ColumnEstimate measure_lights(const Frame<W, H>& f, const FrameStats& st, const LightsParams& p,
+                              float horizon_row) {
   ColumnEstimate e;
   if (!informative(st)) return e;
   constexpr int kRows = H / 2;
@@ -61,6 +62,10 @@ ColumnEstimate measure_lights(const Frame<W, H>& f, const FrameStats& st, const 
   const int max_blob = p.max_blob_pixels > 0 ? p.max_blob_pixels : (W * H) / 48;
   std::array<float, W> cnt{};
   float total = 0.0f;
+  // Blob centroids (x, y) and sizes, for the line fit to the horizon.
+  constexpr int kMaxBlobs = 32;
+  std::array<float, kMaxBlobs> bx{}, by{}, bw{};  // blob centroid and size
+  int blobs = 0;
   for (int start = 0; start < kN; ++start) {
     if (label[start] != 1) continue;
     int sp = 0, nc = 0;
@@ -84,6 +89,7 @@ ColumnEstimate measure_lights(const Frame<W, H>& f, const FrameStats& st, const 
     }
     // A light: a compact blob on the ceiling, not a wall (walls reach down to the horizon).
     if (touches_horizon || nc > max_blob) continue;
+    float sx = 0.0f, sy = 0.0f, sn = 0.0f;
     for (int k = 0; k < nc; ++k) {
       const int i = comp[k];
       const int x = i % W, y = i / W;
@@ -110,6 +116,15 @@ ColumnEstimate measure_lights(const Frame<W, H>& f, const FrameStats& st, const 
       label[i] = 2;
       cnt[x] += 1.0f;
       total += 1.0f;
+      sx += static_cast<float>(x);
+      sy += static_cast<float>(y);
+      sn += 1.0f;
+    }
+    if (sn > 0.0f && blobs < kMaxBlobs) {
+      bx[blobs] = sx / sn;
+      by[blobs] = sy / sn;
+      bw[blobs] = sn;
+      ++blobs;
     }
   }
   if (total <= 0.0f) return e;
@@ -125,6 +140,41 @@ ColumnEstimate measure_lights(const Frame<W, H>& f, const FrameStats& st, const 
     }
     cum += c;
   }
+  // Lamps in a row along the corridor lie on a line through the vanishing point, so the
+  // column where that line crosses the horizon is the heading, free of the lateral offset
+  // that moves the median. Robust line: of the lines through two blobs at least 1.5 rows
+  // apart, the one with the most blob weight within 1 pixel, refitted by weighted least
+  // squares on its inliers: col = a + b (y_h - y); a is the estimate.
+  const float yh = horizon_row < 0.0f ? 0.5f * static_cast<float>(H - 1) : horizon_row;
+  float best_support = 0.0f, best_a = 0.0f;
+  bool have_line = false;
+  for (int i = 0; i < blobs; ++i)
+    for (int j = i + 1; j < blobs; ++j) {
+      const float dy = by[i] - by[j];
+      if (dy < 1.5f && dy > -1.5f) continue;
+      const float b = (bx[i] - bx[j]) / (by[j] - by[i]);  // d col / d (y_h - y)
+      const float a = bx[i] - b * (yh - by[i]);
+      float support = 0.0f;
+      for (int k = 0; k < blobs; ++k) {
+        const float r = bx[k] - (a + b * (yh - by[k]));
+        if (r < 1.0f && r > -1.0f) support += bw[k];
+      }
+      if (support > best_support) { best_support = support; best_a = a; have_line = true;
+        // Weighted least squares on the inliers.
+        float s0 = 0, s1 = 0, s2 = 0, t0 = 0, t1 = 0;
+        for (int k = 0; k < blobs; ++k) {
+          const float r = bx[k] - (a + b * (yh - by[k]));
+          if (r >= 1.0f || r <= -1.0f) continue;
+          const float u = yh - by[k];
+          s0 += bw[k]; s1 += bw[k] * u; s2 += bw[k] * u * u; t0 += bw[k] * bx[k]; t1 += bw[k] * bx[k] * u;
+        }
+        const float den = s0 * s2 - s1 * s1;
+        if (den > 1e-3f) best_a = (t0 * s2 - s1 * t1) / den;
+      }
+    }
+  if (p.horizon_fit && have_line && best_support >= 0.5f * total && best_a > -0.5f &&
+      best_a < static_cast<float>(W) - 0.5f)
+    col = best_a;
   e.col = to_col32<W>(col);
   e.confidence = sep / 128.0f > 1.0f ? 1.0f : sep / 128.0f;
   e.valid = true;
@@ -133,7 +183,7 @@ ColumnEstimate measure_lights(const Frame<W, H>& f, const FrameStats& st, const 
 
 #define LRNAV_INSTANTIATE(W, H)                                     \
   template TwoMeans two_means<W, H>(const Frame<W, H>&, int);       \
-  template ColumnEstimate measure_lights<W, H>(const Frame<W, H>&, const FrameStats&, const LightsParams&);
+  template ColumnEstimate measure_lights<W, H>(const Frame<W, H>&, const FrameStats&, const LightsParams&, float);
 LRNAV_FOR_EACH_FRAME_SIZE(LRNAV_INSTANTIATE)
 #undef LRNAV_INSTANTIATE
 

@@ -8,6 +8,10 @@
 // bright cluster is split into 8-connected blobs and only compact blobs (at most
 // max_blob_pixels) that do not reach the bottom row of the upper half are lights: a wall
 // always extends down through the horizon, a lamp is an island in the dark ceiling.
+// Refinement 2 (horizon_fit): the lamps' blob centroids are fitted by a robust line and the
+// column where it meets the horizon row is returned instead of the median when the line
+// carries at least half the light pixels (see measure_lights.cpp); the median moves with the
+// robot's lateral offset, the horizon crossing does not.
 // Option (appendix C, Ullman): keep only bright pixels whose local contrast
 // (I - m) / (I + m) against the mean m of their 8 neighbours' darker half exceeds a
 // threshold, which rejects broad reflections and keeps compact light sources.
@@ -29,6 +33,7 @@ struct LightsParams {
   int max_blob_pixels = 0;        // largest light blob; 0: W * H / 48 (16 at 32x24)
   bool ullman_contrast = false;   // appendix C local-contrast test
   float min_local_contrast = 0.1f;
+  bool horizon_fit = false;       // extrapolate the row of lamps to the horizon (see above)
 };
 
 struct TwoMeans {
@@ -40,7 +45,9 @@ struct TwoMeans {
 template <int W, int H>
 TwoMeans two_means(const Frame<W, H>& f, int rows);
 
+// horizon_row in frame pixels (< 0: (H - 1) / 2, a level camera).
 template <int W, int H>
-ColumnEstimate measure_lights(const Frame<W, H>& f, const FrameStats& st, const LightsParams& p);
+ColumnEstimate measure_lights(const Frame<W, H>& f, const FrameStats& st, const LightsParams& p,
+                              float horizon_row = -1.0f);
 
 }  // namespace lrnav

@@ -132,6 +132,7 @@ const PerceptionOutput& Perception<W, H>::process(const Frame<W, H>& frame, int6
   o.col_heading_deg.fill(0.0f);
   o.dist_valid.fill(false);
   o.dist_m.fill(0.0f);
+  o.dist_raw.fill(0.0f);
   if (!initialised_) return o;
 
   const FrameStats st = frame_stats(frame);
@@ -172,7 +173,7 @@ const PerceptionOutput& Perception<W, H>::process(const Frame<W, H>& frame, int6
   o.col[index_of(MeasureId::col_symmetry)] = measure_symmetry(frame, st);
   o.col[index_of(MeasureId::col_phase)] = measure_phase(frame, st, hr);
   o.col[index_of(MeasureId::col_vp)] = measure_vanishing_point(frame, st, hr);
-  o.col[index_of(MeasureId::col_lights)] = measure_lights(frame, st, cfg_.lights);
+  o.col[index_of(MeasureId::col_lights)] = measure_lights(frame, st, cfg_.lights, hr);
 
   Observations z{};
   std::array<float, kHeadingMeasures> psi{}, weight{}, sigma{};
@@ -211,6 +212,7 @@ const PerceptionOutput& Perception<W, H>::process(const Frame<W, H>& frame, int6
       if (!std::isfinite(metres)) continue;
       o.dist_valid[k] = true;
       o.dist_m[k] = metres;
+      o.dist_raw[k] = dm[k].value;
       z[i].valid = true;
       z[i].value = dm[k].value;
       z[i].weight = 1.0f;

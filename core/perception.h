@@ -43,6 +43,7 @@ struct PerceptionOutput {
   std::array<float, kHeadingMeasures> col_heading_deg{};  // calibrated heading per measure
   std::array<bool, kHeadingMeasures> col_used{};          // survived outlier rejection
   std::array<float, kDistanceMeasures> dist_m{};          // per distance measure, metres
+  std::array<float, kDistanceMeasures> dist_raw{};        // raw values (speed*tau m, bits, bits)
   std::array<bool, kDistanceMeasures> dist_valid{};
 };
 

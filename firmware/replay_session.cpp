@@ -45,46 +45,62 @@ bool load_calibration(const std::string& path, Calibration& cal, std::string& er
   return true;
 }
 
-Status replay_dir(const std::string& dir, const ReplayOptions& opt, std::vector<FrameRecord>& records,
-                  std::string& error) {
-  records.clear();
+Status load_dir(const std::string& dir, DecimateMode mode, bool quiet, LoadedDir& out, std::string& error) {
+  out = LoadedDir{};
   std::vector<std::string> files;
   if (Status s = drv::list_frame_files(dir, files, error); !s.ok()) return s;
   if (files.empty()) {
     error = dir + ": no image files (*.pgm, *.jpg, *.jpeg)";
     return Errc::not_supported;
   }
+  drv::GreyImage img;
+  out.frames.resize(files.size());
+  out.ok.resize(files.size(), false);
+  for (size_t k = 0; k < files.size(); ++k) {
+    out.files.push_back(base_name(files[k]));
+    std::string err;
+    Status s = drv::read_image(files[k], NavFrame::kWidth, NavFrame::kHeight, img, err);
+    if (s.ok()) {
+      s = decimate(img.view(), mode, out.frames[k]);
+      if (!s.ok()) err = files[k] + ": cannot decimate to the frame size";
+    }
+    if (!s.ok()) {
+      if (!quiet) std::fprintf(stderr, "lrnav: %s\n", err.c_str());
+      continue;
+    }
+    out.ok[k] = true;
+  }
+  return {};
+}
+
+Status replay_frames(const LoadedDir& d, const ReplayOptions& opt, std::vector<FrameRecord>& records,
+                     std::string& error) {
+  records.clear();
   static NavPerception perception;  // large; one at a time
   if (Status s = perception.init(opt.perception, opt.calibration); !s.ok()) {
     error = "perception: invalid configuration or calibration";
     return s;
   }
-  records.reserve(files.size());
-  drv::GreyImage img;
-  NavFrame frame;
-  for (size_t k = 0; k < files.size(); ++k) {
-    FrameRecord r;
-    r.file = base_name(files[k]);
-    std::string err;
-    Status s = drv::read_image(files[k], NavFrame::kWidth, NavFrame::kHeight, img, err);
-    if (s.ok()) {
-      s = decimate(img.view(), opt.mode, frame);
-      if (!s.ok()) err = files[k] + ": cannot decimate to the frame size";
-    }
-    if (!s.ok()) {
-      if (!opt.quiet) std::fprintf(stderr, "lrnav: %s\n", err.c_str());
-      records.push_back(std::move(r));
-      continue;
-    }
+  records.resize(d.frames.size());
+  for (size_t k = 0; k < d.frames.size(); ++k) {
+    FrameRecord& r = records[k];
+    r.file = d.files[k];
+    if (!d.ok[k]) continue;
     r.read_ok = true;
     const int64_t t_us = static_cast<int64_t>(std::llround(static_cast<double>(k) * 1e6 / opt.fps));
     const auto t0 = std::chrono::steady_clock::now();
-    r.out = perception.process(frame, t_us, static_cast<float>(opt.speed_mps));
+    r.out = perception.process(d.frames[k], t_us, static_cast<float>(opt.speed_mps));
     const auto t1 = std::chrono::steady_clock::now();
     r.proc_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
-    records.push_back(std::move(r));
   }
   return {};
+}
+
+Status replay_dir(const std::string& dir, const ReplayOptions& opt, std::vector<FrameRecord>& records,
+                  std::string& error) {
+  LoadedDir d;
+  if (Status s = load_dir(dir, opt.mode, opt.quiet, d, error); !s.ok()) return s;
+  return replay_frames(d, opt, records, error);
 }
 
 void write_replay_header(std::FILE* f) {

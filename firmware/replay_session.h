@@ -14,6 +14,8 @@
 
 namespace lrnav::fw {
 
+using NavPerception = Perception<NavFrame::kWidth, NavFrame::kHeight>;
+
 struct ReplayOptions {
   PerceptionConfig perception{};
   Calibration calibration = default_calibration();
@@ -30,7 +32,19 @@ struct FrameRecord {
   double proc_us = 0.0;    // time spent in Perception::process
 };
 
-using NavPerception = Perception<NavFrame::kWidth, NavFrame::kHeight>;
+
+// The decoded frames of a folder, in name order; ok[k] false for a file that failed (its
+// message printed on stderr unless quiet).
+struct LoadedDir {
+  std::vector<std::string> files;  // base names
+  std::vector<NavFrame> frames;
+  std::vector<bool> ok;
+};
+Status load_dir(const std::string& dir, DecimateMode mode, bool quiet, LoadedDir& out, std::string& error);
+
+// Runs perception over loaded frames (frame k at k / fps seconds).
+Status replay_frames(const LoadedDir& d, const ReplayOptions& opt, std::vector<FrameRecord>& records,
+                     std::string& error);
 
 // Errc::io (missing folder) or not_supported (no image files) with a message in error.
 // Unreadable files give one stderr line each and a record with read_ok = false.
