@@ -136,6 +136,12 @@ ColumnEstimate measure_lights(const Frame<W, H>& f, const FrameStats& st, const 
     const float c = cnt[x];
     if (c > 0.0f && cum + c >= half) {
       col = static_cast<float>(x) - 0.5f + (half - cum) / c;
+      if (cum + c == half) {
+        // Exactly half on each side (two rows of lamps): the middle of the gap between them.
+        int x2 = x + 1;
+        while (x2 < W && cnt[x2] == 0.0f) ++x2;
+        if (x2 < W) col = 0.5f * ((static_cast<float>(x) + 0.5f) + (static_cast<float>(x2) - 0.5f));
+      }
       break;
     }
     cum += c;
