@@ -103,18 +103,34 @@ float pinhole_heading_deg(float col32, float hfov_deg) {
 }
 
 Calibration default_calibration() {
+  // Generated from firmware/calibration/default-56deg.cal (tests/core/test_calibration.cpp
+  // checks that the two agree).
   Calibration c;
   c.hfov_deg = 56.0f;
-  // Heading measures: pinhole angle -> heading, identity with the residual variances
-  // measured by `lrnav calibrate` on the render set (docs/accuracy.md).
-  c[MeasureId::col_entropy] = {1.0f, 0.0f, 36.0f};
-  c[MeasureId::col_symmetry] = {1.0f, 0.0f, 49.0f};
-  c[MeasureId::col_phase] = {1.0f, 0.0f, 9.0f};
-  c[MeasureId::col_vp] = {1.0f, 0.0f, 25.0f};
-  c[MeasureId::col_lights] = {1.0f, 0.0f, 16.0f};
-  c[MeasureId::dist_ttc] = {1.0f, 0.0f, 4.0f};
-  c[MeasureId::dist_jeffrey] = {-20.0f, 12.0f, 16.0f};
-  c[MeasureId::dist_entropy] = {-10.0f, 10.0f, 16.0f};
+  c[MeasureId::col_entropy] = {4.981664f, -4.7832246f, 6566.404f};
+  c.rel_sd[index_of(MeasureId::col_entropy)] = 0.0f;
+  c[MeasureId::col_symmetry] = {3.6950393f, 0.81442684f, 2080.574f};
+  c.rel_sd[index_of(MeasureId::col_symmetry)] = 0.0f;
+  c[MeasureId::col_phase] = {0.879401f, 0.05144359f, 2.0690322f};
+  c.rel_sd[index_of(MeasureId::col_phase)] = 0.0f;
+  c[MeasureId::col_vp] = {3.499794f, -4.1660237f, 1614.9391f};
+  c.rel_sd[index_of(MeasureId::col_vp)] = 0.0f;
+  c[MeasureId::col_lights] = {1.003397f, -0.09371932f, 6.699526f};
+  c.rel_sd[index_of(MeasureId::col_lights)] = 0.0f;
+  c[MeasureId::dist_ttc] = {1.6716284f, -9.907979f, 280.0514f};
+  c.rel_sd[index_of(MeasureId::dist_ttc)] = 0.0f;
+  c[MeasureId::dist_jeffrey] = {-608.9665f, 28.457518f, 243.90205f};
+  c.rel_sd[index_of(MeasureId::dist_jeffrey)] = 0.0f;
+  c[MeasureId::dist_entropy] = {-161.11823f, 9.936236f, 143.0333f};
+  c.rel_sd[index_of(MeasureId::dist_entropy)] = 0.0f;
+  c.filter.sigma_u_theta = 0.3f;
+  c.filter.sigma_u_d = 0.01f;
+  c.filter.d0_m = 15.0f;
+  c.filter.sd_theta0 = 10.0f;
+  c.filter.sd_d0 = 10.0f;
+  c.filter.gate_sigma = 0.0f;
+  c.filter.outlier_sigma = 2.5f;
+  c.filter.outlier_floor_deg = 4.0f;
   return c;
 }
 

@@ -153,6 +153,7 @@ int cmd_eval(int argc, char** argv) {
   a.option("--csv", "FILE", "write the scores here instead of stdout");
   a.option("--frames", "FILE", "also write every set's replay CSV rows, with the set name and truth");
   a.flag("--per-set-only", "omit the pooled ALL rows");
+  a.option("--decimate", "MODE", "pick (default, no smoothing) or area", "pick");
   a.flag("--check", "exit 1 when a pooled figure misses issue 2's accuracy targets");
   if (!a.parse(argc, argv)) return a.help_requested() ? 0 : 2;
   if (a.positional().empty()) {
@@ -161,6 +162,12 @@ int cmd_eval(int argc, char** argv) {
   }
   ReplayOptions base;
   base.perception.gate_enabled = !a.has("--no-gate");
+  const std::string mode = a.value("--decimate");
+  if (mode == "area") base.mode = DecimateMode::area;
+  else if (mode != "pick") {
+    std::fprintf(stderr, "lrnav eval: --decimate must be 'pick' or 'area', not '%s'\n", mode.c_str());
+    return 2;
+  }
   std::string err;
   if (a.has("--calib") && !load_calibration(a.value("--calib"), base.calibration, err)) {
     std::fprintf(stderr, "lrnav eval: %s\n", err.c_str());
