@@ -41,16 +41,19 @@ const char* kalman_params_problem(const KalmanParams& p) {
   for (float v : p.rel_sd) {
     if (!finite(v) || v < 0.0f) return "a relative noise (rel_sd) is negative or not finite";
   }
-  const float values[] = {p.sigma_u_theta, p.sigma_u_d, p.theta0_deg, p.theta_dot0, p.d0_m, p.d_dot0,
+  const float values[] = {p.sigma_u_theta, p.sigma_u_d, p.sigma_w_theta, p.sigma_w_d, p.theta0_deg, p.theta_dot0, p.d0_m, p.d_dot0,
                           p.sd_theta0, p.sd_theta_dot0, p.sd_d0, p.sd_d_dot0, p.gate_sigma,
-                          p.max_abs_measurement, p.min_variance, p.max_variance, p.max_dt_s};
+                          p.huber_k, p.speed_sd, p.max_abs_measurement, p.min_variance, p.max_variance, p.max_dt_s};
   for (float v : values) {
     if (!finite(v)) return "a filter parameter is not finite";
   }
-  if (p.sigma_u_theta < 0.0f || p.sigma_u_d < 0.0f) return "process noise must not be negative";
+  if (p.sigma_u_theta < 0.0f || p.sigma_u_d < 0.0f || p.sigma_w_theta < 0.0f || p.sigma_w_d < 0.0f)
+    return "process noise must not be negative";
   if (!(p.sd_theta0 > 0.0f) || !(p.sd_theta_dot0 > 0.0f) || !(p.sd_d0 > 0.0f) || !(p.sd_d_dot0 > 0.0f))
     return "initial standard deviations must be positive";
   if (p.gate_sigma < 0.0f) return "gate_sigma must not be negative";
+  if (p.huber_k < 0.0f) return "huber_k must not be negative";
+  if (!(p.speed_sd > 0.0f)) return "speed_sd must be positive";
   if (!(p.min_variance > 0.0f) || !(p.max_variance > p.min_variance))
     return "need 0 < min_variance < max_variance";
   if (!(p.max_dt_s > 0.0f)) return "max_dt_s must be positive";
@@ -109,15 +112,25 @@ void KalmanFilter::predict(float dt_s) {
   phi(kTheta, kThetaDot) = t;
   phi(kDist, kDistDot) = t;
   P_ = (phi * P_ * phi.transpose()).eval();
+  P_(kTheta, kTheta) += p_.sigma_w_theta * p_.sigma_w_theta * t;
+  P_(kDist, kDist) += p_.sigma_w_d * p_.sigma_w_d * t;
   P_(kThetaDot, kThetaDot) += p_.sigma_u_theta * p_.sigma_u_theta * t;
   P_(kDistDot, kDistDot) += p_.sigma_u_d * p_.sigma_u_d * t;
   condition();
 }
 
-bool KalmanFilter::scalar_update(int k, float y, float r) {
-  const float s = P_(k, k) + r;  // innovation variance M S M^T + R for a unit row
+bool KalmanFilter::scalar_update(int k, float y, float r, bool robust) {
+  float s = P_(k, k) + r;  // innovation variance M S M^T + R for a unit row
   if (!finite(s) || !(s > 0.0f)) return false;
   const float innovation = y - x_(k);
+  if (robust && p_.huber_k > 0.0f) {
+    const float nu = std::fabs(innovation) / std::sqrt(s);
+    if (nu > p_.huber_k) {
+      r *= nu / p_.huber_k;
+      s = P_(k, k) + r;
+      if (!finite(s) || !(s > 0.0f)) return false;
+    }
+  }
   if (p_.gate_sigma > 0.0f && innovation * innovation > p_.gate_sigma * p_.gate_sigma * s) {
     ++gate_rejections_;
     return false;
@@ -151,7 +164,7 @@ int KalmanFilter::update(const Observations& z) {
     const float saved_gate = p_.gate_sigma;
     // After too many consecutive rejections, accept one to recover from a wrong state.
     if (gate_on && rejected_run_[i] >= p_.max_rejections) p_.gate_sigma = 0.0f;
-    const bool ok = scalar_update(k, y, r);
+    const bool ok = scalar_update(k, y, r, true);
     p_.gate_sigma = saved_gate;
     if (ok) {
       rejected_run_[i] = 0;
@@ -162,6 +175,16 @@ int KalmanFilter::update(const Observations& z) {
     }
   }
   return used;
+}
+
+bool KalmanFilter::observe_speed(float speed_mps) {
+  if (!finite(speed_mps) || speed_mps < 0.0f) return false;
+  const float saved_gate = p_.gate_sigma;
+  p_.gate_sigma = 0.0f;  // odometry is trusted, never gated
+  const bool ok = scalar_update(kDistDot, -speed_mps, p_.speed_sd * p_.speed_sd, false);
+  p_.gate_sigma = saved_gate;
+  if (ok) condition();
+  return ok;
 }
 
 int KalmanFilter::step(float dt_s, const Observations& z, bool gated) {

@@ -3,7 +3,8 @@
 //   theta  heading in degrees, positive = turned right of the corridor axis
 //   d      distance to the end of the corridor in metres
 // Constant-velocity model (eqs. 5.4-5.6): X' = Phi X + U, Phi = [1 T 0 0; 0 1 0 0; 0 0 1 T; 0 0 0 1],
-// Q = diag(0, su_theta^2 T, 0, su_d^2 T) (eq. 5.12, scaled by T so it does not depend on the rate).
+// Q = diag(sw_theta^2 T, su_theta^2 T, sw_d^2 T, su_d^2 T) (eq. 5.12 with sw = 0, scaled by T so it
+// does not depend on the frame rate).
 // Observations (eqs. 5.8-5.11): measurement i's raw value v_i is mapped by its calibrated
 // linear model (core/linear_model.h, value -> state) to y_i = gain_i v_i + offset_i, which
 // observes theta (rows 1-5) or d (rows 6-8) with residual variance R_i. This is the observation
@@ -48,6 +49,11 @@ struct KalmanParams {
   std::array<float, kMeasures> rel_sd{};
   float sigma_u_theta = 0.03f;  // random heading acceleration, deg/s per sqrt(s)  (Table 5.1: 0.03)
   float sigma_u_d = 0.05f;      // random speed change, m/s per sqrt(s)  (see docs/algorithms/filter.md)
+  // Random walk of theta and d themselves (deg and m per sqrt(s)); eq. 5.12 has none (0).
+  // With the speed known (observe_speed) the distance would otherwise stop listening to its
+  // measurements once its variance has shrunk.
+  float sigma_w_theta = 0.0f;
+  float sigma_w_d = 0.0f;
   // Initial state (eq. 5.13): straight ahead, 15 m to go, driving at 0.4 m/s.
   float theta0_deg = 0.0f;
   float theta_dot0 = 0.0f;
@@ -63,6 +69,12 @@ struct KalmanParams {
   // next one is accepted anyway, so that a wrong state cannot lock out every measurement.
   float gate_sigma = 0.0f;
   uint8_t max_rejections = 8;
+  // Huber weighting (robust, never locks out): a measurement whose normalised innovation
+  // nu = |y - x| / sqrt(S) exceeds huber_k has its variance inflated by nu / huber_k, so its
+  // pull on the state is bounded by huber_k sigmas. 0 disables it.
+  float huber_k = 0.0f;
+  // Standard deviation of the odometry speed that observe_speed() feeds to d_dot, m/s.
+  float speed_sd = 0.02f;
   // Covariance clamp (state units squared) and the largest time step a predict() accepts.
   float min_variance = 1e-6f;
   float max_variance = 1e6f;
@@ -112,6 +124,10 @@ class KalmanFilter {
   // One frame: predict over dt, then update unless the frame was gated (skipped by the
   // rapid-perception gate), in which case only the prediction is made.
   int step(float dt_s, const Observations& z, bool gated);
+  // The robot's own forward speed (odometry or command), a direct measurement of
+  // d_dot = -speed with standard deviation speed_sd; the distance measures then only have
+  // to fix the offset of d. Ignored when not finite or negative.
+  bool observe_speed(float speed_mps);
 
   const Vec4& state() const { return x_; }
   const Mat4& covariance() const { return P_; }
@@ -128,7 +144,7 @@ class KalmanFilter {
   uint32_t gate_rejections() const { return gate_rejections_; }
 
  private:
-  bool scalar_update(int k, float y, float r);
+  bool scalar_update(int k, float y, float r, bool robust);
   void condition();  // symmetrise, clamp; reset when non-finite
 
   KalmanParams p_{};

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Time-to-collision, eq. 4.1, with optional warped refinement. See measure_ttc.h.
+// Time-to-collision, eq. 4.1, with optional window, FOE and warped refinement. See measure_ttc.h.
 #include "core/measure_ttc.h"
 
 #include <array>
@@ -11,73 +11,131 @@
 namespace lrnav {
 namespace {
 
-// Sums of eq. 4.1 over the 2x2x2 cubes of two images given as rows of T (uint8_t or float).
+// Exact integer sums of eq. 4.1 over every cube, FOE at the image centre.
 // With s = a + b and e = b - a at the cube corners: 4 Ex = s10 - s00 + s11 - s01,
 // 4 Ey = s01 - s00 + s11 - s10, 4 Et = e00 + e10 + e01 + e11; the cube centre lies at
 // 2x = 2i + 2 - W, 2y = 2j + 2 - H from the image centre; g = (2x)(4Ex) + (2y)(4Ey) = 8 G and
 // et = 4 Et. Then C = -sum(G Et) / sum(G^2) = -2 sum(g et) / sum(g^2).
-template <int W, int H, class A, class S>
-void cube_sums(const A* a, const uint8_t* b, S& sum_gg, S& sum_ge) {
+template <int W, int H>
+void integer_sums(const Frame<W, H>& a, const Frame<W, H>& b, int64_t& sum_gg, int64_t& sum_ge) {
   sum_gg = 0;
   sum_ge = 0;
   for (int j = 0; j + 1 < H; ++j) {
-    const A* a0 = a + j * W;
-    const A* a1 = a0 + W;
-    const uint8_t* b0 = b + j * W;
-    const uint8_t* b1 = b0 + W;
-    using V = decltype(A{} + 0);  // int for uint8_t, float for float
-    const V y2 = static_cast<V>(2 * j + 2 - H);
-    S row_gg = 0;
-    S row_ge = 0;
+    const uint8_t* a0 = a.row(j);
+    const uint8_t* a1 = a.row(j + 1);
+    const uint8_t* b0 = b.row(j);
+    const uint8_t* b1 = b.row(j + 1);
+    const int y2 = 2 * j + 2 - H;
+    int64_t row_gg = 0;
+    int64_t row_ge = 0;
     for (int i = 0; i + 1 < W; ++i) {
-      const V s00 = a0[i] + b0[i];
-      const V s10 = a0[i + 1] + b0[i + 1];
-      const V s01 = a1[i] + b1[i];
-      const V s11 = a1[i + 1] + b1[i + 1];
-      const V ex4 = s10 - s00 + s11 - s01;
-      const V ey4 = s01 - s00 + s11 - s10;
-      const V et4 = (b0[i] - a0[i]) + (b0[i + 1] - a0[i + 1]) + (b1[i] - a1[i]) + (b1[i + 1] - a1[i + 1]);
-      const V x2 = static_cast<V>(2 * i + 2 - W);
-      const V g = x2 * ex4 + y2 * ey4;  // |g| <= 2 * 64 * 1020 for 64-pixel frames: fits int
-      row_gg += static_cast<S>(g) * static_cast<S>(g);
-      row_ge += static_cast<S>(g) * static_cast<S>(et4);
+      const int s00 = a0[i] + b0[i];
+      const int s10 = a0[i + 1] + b0[i + 1];
+      const int s01 = a1[i] + b1[i];
+      const int s11 = a1[i + 1] + b1[i + 1];
+      const int ex4 = s10 - s00 + s11 - s01;
+      const int ey4 = s01 - s00 + s11 - s10;
+      const int et4 = (b0[i] - a0[i]) + (b0[i + 1] - a0[i + 1]) + (b1[i] - a1[i]) + (b1[i + 1] - a1[i + 1]);
+      const int x2 = 2 * i + 2 - W;
+      const int g = x2 * ex4 + y2 * ey4;  // |g| <= 2 * 64 * 1020 for 64-pixel frames: fits int
+      row_gg += static_cast<int64_t>(g) * g;
+      row_ge += static_cast<int64_t>(g) * et4;
     }
     sum_gg += row_gg;
     sum_ge += row_ge;
   }
 }
 
-// prev warped by the expansion s about the image centre: out(p) = prev(c + (p - c) / s),
-// bilinear, clamped at the border.
+// Cubes (i, j), i in [i0, i1), j in [j0, j1), of a (floats or bytes) against b, G about the
+// FOE (fx, fy) in pixel coordinates. Returns sums of G^2 and G Et (true units, not scaled).
+template <int W, int H, class A>
+void window_sums(const A* a, const uint8_t* b, float fx, float fy, int i0, int i1, int j0, int j1, double& sum_gg,
+                 double& sum_ge) {
+  sum_gg = 0.0;
+  sum_ge = 0.0;
+  for (int j = j0; j < j1; ++j) {
+    const A* a0 = a + j * W;
+    const A* a1 = a0 + W;
+    const uint8_t* b0 = b + j * W;
+    const uint8_t* b1 = b0 + W;
+    const float y = static_cast<float>(j) + 0.5f - fy;
+    float row_gg = 0.0f;
+    float row_ge = 0.0f;
+    for (int i = i0; i < i1; ++i) {
+      const float s00 = static_cast<float>(a0[i]) + static_cast<float>(b0[i]);
+      const float s10 = static_cast<float>(a0[i + 1]) + static_cast<float>(b0[i + 1]);
+      const float s01 = static_cast<float>(a1[i]) + static_cast<float>(b1[i]);
+      const float s11 = static_cast<float>(a1[i + 1]) + static_cast<float>(b1[i + 1]);
+      const float ex = 0.25f * (s10 - s00 + s11 - s01);
+      const float ey = 0.25f * (s01 - s00 + s11 - s10);
+      const float et = 0.25f * ((static_cast<float>(b0[i]) - static_cast<float>(a0[i])) +
+                                (static_cast<float>(b0[i + 1]) - static_cast<float>(a0[i + 1])) +
+                                (static_cast<float>(b1[i]) - static_cast<float>(a1[i])) +
+                                (static_cast<float>(b1[i + 1]) - static_cast<float>(a1[i + 1])));
+      const float x = static_cast<float>(i) + 0.5f - fx;
+      const float g = x * ex + y * ey;
+      row_gg += g * g;
+      row_ge += g * et;
+    }
+    sum_gg += static_cast<double>(row_gg);
+    sum_ge += static_cast<double>(row_ge);
+  }
+}
+
+// prev warped by the expansion s about (fx, fy): out(p) = prev(f + (p - f) / s), bilinear,
+// clamped at the border, for columns [i0, i1] and rows [j0, j1] (inclusive). The sample
+// positions are separable: computed once per column and once per row.
+template <int N>
+void sample_position(float c, float inv_scale, int i, int& k, float& frac) {
+  float x = c + (static_cast<float>(i) - c) * inv_scale;
+  x = x < 0.0f ? 0.0f : (x > static_cast<float>(N - 1) ? static_cast<float>(N - 1) : x);
+  k = static_cast<int>(x);
+  if (k > N - 2) k = N - 2;
+  frac = x - static_cast<float>(k);
+}
+
 template <int W, int H>
-void warp_expand(const Frame<W, H>& prev, float s, std::array<float, static_cast<size_t>(W * H)>& out) {
-  constexpr float kCx = 0.5f * static_cast<float>(W - 1);
-  constexpr float kCy = 0.5f * static_cast<float>(H - 1);
+void warp_expand(const Frame<W, H>& prev, float s, float fx, float fy, int i0, int i1, int j0, int j1,
+                 std::array<float, static_cast<size_t>(W * H)>& out) {
+  std::array<int, W> x0{};
+  std::array<float, W> wx{};
   const float inv = 1.0f / s;
-  for (int j = 0; j < H; ++j) {
-    float y = kCy + (static_cast<float>(j) - kCy) * inv;
-    y = y < 0.0f ? 0.0f : (y > static_cast<float>(H - 1) ? static_cast<float>(H - 1) : y);
-    int y0 = static_cast<int>(y);
-    if (y0 > H - 2) y0 = H - 2;
-    const float fy = y - static_cast<float>(y0);
+  for (int i = i0; i <= i1; ++i) sample_position<W>(fx, inv, i, x0[static_cast<size_t>(i)], wx[static_cast<size_t>(i)]);
+  for (int j = j0; j <= j1; ++j) {
+    int y0 = 0;
+    float wy = 0.0f;
+    sample_position<H>(fy, inv, j, y0, wy);
     const uint8_t* r0 = prev.row(y0);
-    const uint8_t* r1 = prev.row(y0 + 1);
+    const uint8_t* r1 = r0 + W;
     float* o = out.data() + j * W;
-    for (int i = 0; i < W; ++i) {
-      float x = kCx + (static_cast<float>(i) - kCx) * inv;
-      x = x < 0.0f ? 0.0f : (x > static_cast<float>(W - 1) ? static_cast<float>(W - 1) : x);
-      int x0 = static_cast<int>(x);
-      if (x0 > W - 2) x0 = W - 2;
-      const float fx = x - static_cast<float>(x0);
-      const float top = static_cast<float>(r0[x0]) + fx * static_cast<float>(r0[x0 + 1] - r0[x0]);
-      const float bot = static_cast<float>(r1[x0]) + fx * static_cast<float>(r1[x0 + 1] - r1[x0]);
-      o[i] = top + fy * (bot - top);
+    for (int i = i0; i <= i1; ++i) {
+      const int k = x0[static_cast<size_t>(i)];
+      const float w = wx[static_cast<size_t>(i)];
+      const float top = static_cast<float>(r0[k]) + w * static_cast<float>(r0[k + 1] - r0[k]);
+      const float bot = static_cast<float>(r1[k]) + w * static_cast<float>(r1[k + 1] - r1[k]);
+      o[i] = top + wy * (bot - top);
     }
   }
 }
 
 // Expansion s from the cube estimate of C (C = 2 (s - 1) / (s + 1)); 0 when |C| >= 2.
 constexpr double scale_of(double c) { return (c > -2.0 && c < 2.0) ? (2.0 + c) / (2.0 - c) : 0.0; }
+
+// First cube index whose centre i + 0.5 is >= lo: ceil(lo - 0.5), at least 0; and one past
+// the last whose centre is <= hi: floor(hi - 0.5) + 1, at most n_cubes.
+constexpr int first_cube(float lo) {
+  const float v = lo - 0.5f;
+  if (!(v > 0.0f)) return 0;
+  if (v > 1e6f) return 1 << 20;
+  const int k = static_cast<int>(v);
+  return static_cast<float>(k) < v ? k + 1 : k;
+}
+constexpr int end_cube(float hi, int n_cubes) {
+  const float v = hi - 0.5f;
+  if (!(v >= 0.0f)) return 0;
+  if (v >= static_cast<float>(n_cubes - 1)) return n_cubes;
+  return static_cast<int>(v) + 1;
+}
 
 }  // namespace
 
@@ -87,22 +145,46 @@ DistanceMeasure measure_ttc(const Frame<W, H>& prev, const Frame<W, H>& cur, flo
   if (!(dt_s > 0.0f) || !std::isfinite(dt_s)) return out;
   if (!distance_informative(prev) || !distance_informative(cur)) return out;
 
-  constexpr double kCubes = static_cast<double>((W - 1) * (H - 1));
-  int64_t gg = 0;
-  int64_t ge = 0;
-  cube_sums<W, H>(prev.px.data(), cur.px.data(), gg, ge);
-  // mean G^2 = sum(g^2) / 64 / cubes
-  if (static_cast<double>(gg) < static_cast<double>(p.min_mean_g2) * 64.0 * kCubes) return out;
-  double s = scale_of(-2.0 * static_cast<double>(ge) / static_cast<double>(gg));
+  constexpr float kCx = 0.5f * static_cast<float>(W - 1);
+  constexpr float kCy = 0.5f * static_cast<float>(H - 1);
+  // The cube with corners (i, j) and (i + 1, j + 1) has its centre at (i + 0.5, j + 0.5) in
+  // pixel coordinates; the FOE is given in the same coordinates.
+  const float fx = std::isfinite(p.foe_x) ? p.foe_x : kCx;
+  const float fy = std::isfinite(p.foe_y) ? p.foe_y : kCy;
+  if (!(fx > -static_cast<float>(W)) || !(fx < 2.0f * static_cast<float>(W)) || !(fy > -static_cast<float>(H)) ||
+      !(fy < 2.0f * static_cast<float>(H)))
+    return out;  // FOE far outside the image: no expansion to see
+  const bool full = !(p.x_min > -0.5f) && !(p.x_max < static_cast<float>(W) - 0.5f) && !(p.y_min > -0.5f) &&
+                    !(p.y_max < static_cast<float>(H) - 0.5f);
+  const bool centred = !std::isfinite(p.foe_x) && !std::isfinite(p.foe_y);
+  // Cube index ranges from the window (cube centre in pixel coordinates is i + 0.5).
+  const int i0 = first_cube(p.x_min), i1 = end_cube(p.x_max, W - 1);
+  const int j0 = first_cube(p.y_min), j1 = end_cube(p.y_max, H - 1);
+  const int cubes = (i1 > i0 && j1 > j0) ? (i1 - i0) * (j1 - j0) : 0;
+  if (cubes < p.min_cubes) return out;
+
+  double gg = 0.0;
+  double ge = 0.0;
+  if (full && centred) {
+    int64_t igg = 0;
+    int64_t ige = 0;
+    integer_sums(prev, cur, igg, ige);
+    gg = static_cast<double>(igg) / 64.0;  // g = 8 G, et = 4 Et
+    ge = static_cast<double>(ige) / 32.0;
+  } else {
+    window_sums<W, H, uint8_t>(prev.px.data(), cur.px.data(), fx, fy, i0, i1, j0, j1, gg, ge);
+  }
+  if (!(gg >= static_cast<double>(p.min_mean_g2) * cubes) || !(gg > 0.0)) return out;
+  double s = scale_of(-ge / gg);
 
   std::array<float, static_cast<size_t>(W * H)> warped;
   for (int it = 0; it < p.refine && s > 0.5 && s < 2.0; ++it) {
-    warp_expand(prev, static_cast<float>(s), warped);
+    warp_expand(prev, static_cast<float>(s), fx, fy, i0, i1, j0, j1, warped);
     double fgg = 0.0;
     double fge = 0.0;
-    cube_sums<W, H>(warped.data(), cur.px.data(), fgg, fge);
+    window_sums<W, H, float>(warped.data(), cur.px.data(), fx, fy, i0, i1, j0, j1, fgg, fge);
     if (!(fgg > 0.0)) break;
-    s *= scale_of(-2.0 * fge / fgg);
+    s *= scale_of(-fge / fgg);
   }
   if (!(s > 1.0) || !std::isfinite(s)) return out;  // not expanding: no contact ahead
   const double tau_s = static_cast<double>(dt_s) / (s - 1.0);

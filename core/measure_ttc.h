@@ -2,19 +2,24 @@
 // Direct time-to-collision from brightness derivatives (section 4.1, eq. 4.1; appendix A,
 // eq. A.10; Horn, Fang and Masaki 2007):
 //   C = -sum(G Et) / sum(G^2),  G = x Ex + y Ey,  tau = 1 / C,
-// with x, y measured from the image centre (the focus of expansion when translating along
-// the optical axis) and Ex, Ey, Et estimated on the 2x2x2 cube of two consecutive frames
-// (first differences averaged over the cube), so that the sums are exact integers.
+// with x, y measured from the focus of expansion (the image centre when translating along
+// the optical axis) and Ex, Ey, Et estimated on the 2x2x2 cube of two frames (first
+// differences averaged over the cube). Without a window and with the FOE at the centre the
+// sums are exact integers.
 // The cube estimates C at the middle of the frame interval, C = 2 (s - 1) / (s + 1) for an
 // expansion s = Z_prev / Z_cur; the returned tau is the time to contact from the current
 // frame, tau = dt / (s - 1) = (1/C - 1/2) dt.
 // Eq. 4.1 is a first-order (small motion) estimate: it underestimates the expansion when
-// pixels move by a good part of a pixel (near the end, or across gated frames). `refine`
-// Gauss-Newton steps correct this: prev is warped by the current scale about the image
-// centre (bilinear) and eq. 4.1 is applied again to the residual expansion.
+// pixels move by a good part of a pixel (near the end, or over a long baseline). `refine`
+// Gauss-Newton steps correct this: prev is warped by the current scale about the FOE
+// (bilinear) and eq. 4.1 is applied again to the residual expansion.
+// The sums may be restricted to a window (the end wall: see core/end_wall_ttc.h, which
+// explains why the whole-frame sums are dominated by the side walls in a corridor).
 // The distance to the end is speed * tau (g1 of section 4.1); ttc_distance_m() computes it,
 // and it is the raw value the filter's dist_ttc model maps to metres.
 #pragma once
+
+#include <limits>
 
 #include "core/distance_measure.h"
 #include "core/frame.h"
@@ -23,14 +28,22 @@ namespace lrnav {
 
 struct TtcParams {
   float max_tau_s = 600.0f;  // slower expansion than this (or contraction) is invalid
-  // Minimum mean squared G per cube, (grey levels * pixels)^2: below it the frame has too
+  // Minimum mean squared G per cube, (grey levels * pixels)^2: below it the window has too
   // little texture for the least-squares fit.
   float min_mean_g2 = 4.0f;
-  int refine = 2;  // Gauss-Newton refinements after the direct estimate (0: eq. 4.1 alone)
+  int refine = 1;  // Gauss-Newton refinements after the direct estimate (0: eq. 4.1 alone)
+  // Focus of expansion in this frame's pixel coordinates (pixel i's centre is i); NaN: the
+  // image centre ((W - 1) / 2, (H - 1) / 2).
+  float foe_x = std::numeric_limits<float>::quiet_NaN();
+  float foe_y = std::numeric_limits<float>::quiet_NaN();
+  // Window in pixel coordinates: a cube counts when its centre lies inside. Default: all.
+  float x_min = -1e9f, x_max = 1e9f, y_min = -1e9f, y_max = 1e9f;
+  int min_cubes = 6;  // fewer cubes in the window: invalid
 };
 
 // value = tau in seconds from cur to contact; invalid when either frame is black, saturated
-// or uniform, dt_s is not positive and finite, the image does not expand, or tau > max_tau_s.
+// or uniform, dt_s is not positive and finite, the image does not expand, tau > max_tau_s,
+// or the window holds too few cubes or too little texture.
 template <int W, int H>
 DistanceMeasure measure_ttc(const Frame<W, H>& prev, const Frame<W, H>& cur, float dt_s,
                             const TtcParams& p = {});

@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: MIT
+// Time-to-collision of the END WALL (section 4.1, eq. 4.1 applied where it holds).
+// Eq. 4.1 summed over a whole corridor image does not measure the distance to the end: for
+// forward motion every scene point moves radially at (image radius) * speed / depth, and the
+// side walls, floor and ceiling at the image edges are 1-3 m away whatever the end distance,
+// so they move ~0.7 px per frame at 32x24 and dominate the sums; the whole-frame tau saturates
+// at a few metres beyond ~6 m (docs/algorithms/distance.md has the figures). The end wall is
+// the only plane perpendicular to the motion, and in the image it is the rectangle around the
+// vanishing point of half-width f (w/2) / d, reaching f h_up / d above and f h_cam / d below
+// the horizon. EndWallTtc restricts eq. 4.1 to that rectangle (scaled by window_scale, at
+// least min_half_px), predicted from the filter's distance, and picks from a short history of
+// frames a baseline over which the end wall grows by about `expansion` (2-8 frames at
+// 0.4 m/s and 4 fps), since its pixels move only ~0.04 px per frame at 10 m.
+// Feeding back the filter's distance is stable from above, not from below: a too-large
+// prediction gives a smaller window that still sees only the end wall, a too-small one a
+// window that takes in the walls and reads too near, so the window is sized for the
+// prediction plus window_sd of its standard deviations; start the filter far (d0 ~ 30 m).
+// No heap: the history is a fixed ring of kEndWallHistory frames inside the object.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+
+#include "core/distance_measure.h"
+#include "core/frame.h"
+#include "core/measure_ttc.h"
+
+namespace lrnav {
+
+inline constexpr int kEndWallHistory = 16;
+
+struct EndWallParams {
+  float hfov_deg = 56.0f;
+  float corridor_width_m = 2.5f;        // assumed corridor width (the renders: 2.0-2.9 m)
+  float ceiling_above_camera_m = 2.3f;  // assumed ceiling height minus camera height
+  float camera_height_m = 0.45f;        // the floor's distance below the optical axis
+  float window_scale = 1.3f;            // window / predicted end-wall rectangle
+  float min_half_px = 3.0f;             // smallest half-size, 32-pixel units
+  float expansion = 0.05f;              // wanted Z_prev / Z_cur - 1 over the baseline
+  float max_baseline_s = 2.0f;
+  float min_distance_m = 0.5f;          // predictions below are raised to this
+  // true: the focus of expansion is the vanishing point (the camera moves along the
+  // corridor axis, as in the render set); false: the image centre (the robot moves along
+  // its optical axis, turned by its heading).
+  bool foe_at_vp = true;
+  float window_sd = 1.0f;  // the window is sized for d_pred + window_sd * d_sd
+  int refine = 2;
+  float min_mean_g2 = 4.0f;
+};
+
+template <int W, int H>
+class EndWallTtc {
+ public:
+  EndWallTtc() = default;
+
+  // Forget the history (new corridor, after a turn, after a gap in the frames).
+  void reset();
+  // Every frame, gated or not, in time order (t_us increasing; an older frame resets).
+  void push(const Frame<W, H>& frame, int64_t t_us);
+  // tau in seconds from the newest pushed frame to contact with the end wall.
+  //   d_pred_m    the filter's predicted distance, d_sd_m its standard deviation (they set
+  //               the window and the baseline)
+  //   speed_mps   forward speed (sets the baseline; not moving: invalid)
+  //   vp_col32    column of the vanishing point in 32-pixel coordinates (pixel i's centre i)
+  //   horizon_row row of the horizon in this frame's pixels; NaN: (H - 1) / 2 (level camera)
+  DistanceMeasure measure(float d_pred_m, float d_sd_m, float speed_mps, float vp_col32, const EndWallParams& p,
+                          float horizon_row = std::numeric_limits<float>::quiet_NaN()) const;
+
+  int size() const { return count_; }
+  // The baseline (seconds) and window that the last measure() used, for logs and tests.
+  float last_baseline_s() const { return last_baseline_s_; }
+  const TtcParams& last_window() const { return last_ttc_; }
+
+ private:
+  std::array<Frame<W, H>, kEndWallHistory> ring_{};
+  std::array<int64_t, kEndWallHistory> t_us_{};
+  int head_ = 0;   // index of the newest frame
+  int count_ = 0;  // frames held
+  mutable float last_baseline_s_ = 0.0f;
+  mutable TtcParams last_ttc_{};
+};
+
+}  // namespace lrnav
