@@ -48,37 +48,48 @@ void integer_sums(const Frame<W, H>& a, const Frame<W, H>& b, int64_t& sum_gg, i
 
 // Cubes (i, j), i in [i0, i1), j in [j0, j1), of a (floats or bytes) against b, G about the
 // FOE (fx, fy) in pixel coordinates. Returns sums of G^2 and G Et (true units, not scaled).
+// Per row the sums s = a + b and differences e = b - a are formed once (the lower row of one
+// band of cubes is the upper row of the next), so a cube costs a few adds and multiplies.
 template <int W, int H, class A>
 void window_sums(const A* a, const uint8_t* b, float fx, float fy, int i0, int i1, int j0, int j1, double& sum_gg,
                  double& sum_ge) {
   sum_gg = 0.0;
   sum_ge = 0.0;
+  std::array<float, W> s_top{}, e_top{}, s_bot{}, e_bot{};
+  std::array<float, W> xs{};
+  for (int i = i0; i < i1; ++i) xs[static_cast<size_t>(i)] = static_cast<float>(i) + 0.5f - fx;
+  auto load = [&](int j, std::array<float, W>& sr, std::array<float, W>& er) {
+    const A* ar = a + j * W;
+    const uint8_t* br = b + j * W;
+    for (int i = i0; i <= i1; ++i) {
+      const float av = static_cast<float>(ar[i]);
+      const float bv = static_cast<float>(br[i]);
+      sr[static_cast<size_t>(i)] = av + bv;
+      er[static_cast<size_t>(i)] = bv - av;
+    }
+  };
+  if (j1 <= j0 || i1 <= i0) return;
+  load(j0, s_top, e_top);
   for (int j = j0; j < j1; ++j) {
-    const A* a0 = a + j * W;
-    const A* a1 = a0 + W;
-    const uint8_t* b0 = b + j * W;
-    const uint8_t* b1 = b0 + W;
+    load(j + 1, s_bot, e_bot);
     const float y = static_cast<float>(j) + 0.5f - fy;
     float row_gg = 0.0f;
     float row_ge = 0.0f;
     for (int i = i0; i < i1; ++i) {
-      const float s00 = static_cast<float>(a0[i]) + static_cast<float>(b0[i]);
-      const float s10 = static_cast<float>(a0[i + 1]) + static_cast<float>(b0[i + 1]);
-      const float s01 = static_cast<float>(a1[i]) + static_cast<float>(b1[i]);
-      const float s11 = static_cast<float>(a1[i + 1]) + static_cast<float>(b1[i + 1]);
-      const float ex = 0.25f * (s10 - s00 + s11 - s01);
-      const float ey = 0.25f * (s01 - s00 + s11 - s10);
-      const float et = 0.25f * ((static_cast<float>(b0[i]) - static_cast<float>(a0[i])) +
-                                (static_cast<float>(b0[i + 1]) - static_cast<float>(a0[i + 1])) +
-                                (static_cast<float>(b1[i]) - static_cast<float>(a1[i])) +
-                                (static_cast<float>(b1[i + 1]) - static_cast<float>(a1[i + 1])));
-      const float x = static_cast<float>(i) + 0.5f - fx;
-      const float g = x * ex + y * ey;
+      const size_t u = static_cast<size_t>(i);
+      const float dx_top = s_top[u + 1] - s_top[u];
+      const float dx_bot = s_bot[u + 1] - s_bot[u];
+      const float ex = 0.25f * (dx_top + dx_bot);
+      const float ey = 0.25f * ((s_bot[u] - s_top[u]) + (s_bot[u + 1] - s_top[u + 1]));
+      const float et = 0.25f * (e_top[u] + e_top[u + 1] + e_bot[u] + e_bot[u + 1]);
+      const float g = xs[u] * ex + y * ey;
       row_gg += g * g;
       row_ge += g * et;
     }
     sum_gg += static_cast<double>(row_gg);
     sum_ge += static_cast<double>(row_ge);
+    s_top.swap(s_bot);
+    e_top.swap(e_bot);
   }
 }
 

@@ -1,0 +1,11 @@
+# Google Benchmark of every stage of the per-frame path: one executable, lrnav_benchmarks,
+# built from all tests/bench/*.cpp (one file per area). Run it on an idle core, e.g.
+#   taskset -c 1 build/<dir>/tests/bench/lrnav_benchmarks --benchmark_min_time=0.5
+# docs/performance.md records the figures.
+if(LRNAV_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  add_executable(lrnav_benchmarks ${BENCH_SOURCES})
+  target_link_libraries(lrnav_benchmarks PRIVATE lrnav_core lrnav_hal lrnav_test_paths
+    benchmark::benchmark_main lrnav_warnings)
+endif()

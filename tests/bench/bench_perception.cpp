@@ -1,0 +1,216 @@
+// SPDX-License-Identifier: MIT
+// Per-stage benchmarks of the perception path at 32x24 (Table 8.1 of the dissertation):
+// decimation, histogram/entropy, gate, the eight measures, the filter, and the whole frame.
+#include <benchmark/benchmark.h>
+
+#include "core/calibration.h"
+#include "core/decimate.h"
+#include "core/end_wall_ttc.h"
+#include "core/frame_entropy.h"
+#include "core/frame_stats.h"
+#include "core/gate.h"
+#include "core/kalman_filter.h"
+#include "core/measure_entropy.h"
+#include "core/measure_entropy_diff.h"
+#include "core/measure_jeffrey.h"
+#include "core/measure_lights.h"
+#include "core/measure_phase.h"
+#include "core/measure_symmetry.h"
+#include "core/measure_ttc.h"
+#include "core/measure_vanishing_point.h"
+#include "core/perception.h"
+#include "tests/bench/bench_frames.h"
+
+namespace lrnav {
+namespace {
+
+using bench::frame32;
+using bench::source_image;
+
+void BM_DecimatePick160To32(benchmark::State& state) {
+  const auto src = source_image(100);
+  Frame32 out;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(decimate(src.view(), DecimateMode::pick, out));
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_DecimatePick160To32);
+
+void BM_DecimateArea160To32(benchmark::State& state) {
+  const auto src = source_image(100);
+  Frame32 out;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(decimate(src.view(), DecimateMode::area, out));
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_DecimateArea160To32);
+
+void BM_HistogramEntropy(benchmark::State& state) {
+  const Frame32 f = frame32(100);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f);
+    benchmark::DoNotOptimize(frame_entropy_bits(f));
+  }
+}
+BENCHMARK(BM_HistogramEntropy);
+
+void BM_FrameStats(benchmark::State& state) {
+  const Frame32 f = frame32(100);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f);
+    benchmark::DoNotOptimize(frame_stats(f));
+  }
+}
+BENCHMARK(BM_FrameStats);
+
+void BM_Gate(benchmark::State& state) {
+  const Frame32 f = frame32(100);
+  Gate g;
+  g.decide(f);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f);
+    benchmark::DoNotOptimize(g.decide(f));
+  }
+}
+BENCHMARK(BM_Gate);
+
+void BM_MeasureEntropy(benchmark::State& state) {
+  const Frame32 f = frame32(100);
+  const FrameStats st = frame_stats(f);
+  for (auto _ : state) benchmark::DoNotOptimize(measure_entropy(f, st));
+}
+BENCHMARK(BM_MeasureEntropy);
+
+void BM_MeasureSymmetry(benchmark::State& state) {
+  const Frame32 f = frame32(100);
+  const FrameStats st = frame_stats(f);
+  for (auto _ : state) benchmark::DoNotOptimize(measure_symmetry(f, st));
+}
+BENCHMARK(BM_MeasureSymmetry);
+
+void BM_MeasurePhase(benchmark::State& state) {
+  const Frame32 f = frame32(100);
+  const FrameStats st = frame_stats(f);
+  for (auto _ : state) benchmark::DoNotOptimize(measure_phase(f, st, 11.5f));
+}
+BENCHMARK(BM_MeasurePhase);
+
+void BM_MeasureVanishingPoint(benchmark::State& state) {
+  const Frame32 f = frame32(100);
+  const FrameStats st = frame_stats(f);
+  for (auto _ : state) benchmark::DoNotOptimize(measure_vanishing_point(f, st, 11.5f));
+}
+BENCHMARK(BM_MeasureVanishingPoint);
+
+void BM_MeasureLights(benchmark::State& state) {
+  const Frame32 f = frame32(100);
+  const FrameStats st = frame_stats(f);
+  const LightsParams p{};
+  for (auto _ : state) benchmark::DoNotOptimize(measure_lights(f, st, p));
+}
+BENCHMARK(BM_MeasureLights);
+
+void BM_MeasureTtc(benchmark::State& state) {
+  const Frame32 a = frame32(99), b = frame32(100);
+  TtcParams p;
+  p.refine = static_cast<int>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(measure_ttc(a, b, 0.25f, p));
+}
+BENCHMARK(BM_MeasureTtc)->Arg(0)->Arg(1)->Arg(2);
+
+// End-wall TTC at 6 m (window about the vanishing point, baseline from the history) and at
+// 2 m (window = most of the frame).
+void BM_EndWallTtc(benchmark::State& state) {
+  static EndWallTtc<32, 24> ew;
+  ew.reset();
+  for (int k = 92; k <= 100; ++k) ew.push(frame32(k), (k - 92) * 250000);
+  const float d = static_cast<float>(state.range(0));
+  const EndWallParams p;
+  for (auto _ : state) benchmark::DoNotOptimize(ew.measure(d, 0.5f, 0.4f, 15.5f, p));
+}
+BENCHMARK(BM_EndWallTtc)->Arg(6)->Arg(2);
+
+void BM_MeasureJeffrey(benchmark::State& state) {
+  const Frame32 a = frame32(99), b = frame32(100);
+  for (auto _ : state) benchmark::DoNotOptimize(measure_jeffrey(a, b));
+}
+BENCHMARK(BM_MeasureJeffrey);
+
+void BM_MeasureEntropyDiff(benchmark::State& state) {
+  const Frame32 a = frame32(99), b = frame32(100);
+  for (auto _ : state) benchmark::DoNotOptimize(measure_entropy_diff(a, b));
+}
+BENCHMARK(BM_MeasureEntropyDiff);
+
+void BM_KalmanStep(benchmark::State& state) {
+  KalmanFilter kf;
+  Observations z{};
+  for (size_t i = 0; i < z.size(); ++i) z[i] = Observation{i < 5 ? 1.0f : 14.0f, 1.0f, true};
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(kf.step(0.25f, z, false));
+    if (kf.distance_m() < 2.0f) kf.reset();
+  }
+}
+BENCHMARK(BM_KalmanStep);
+
+void BM_KalmanPredictOnly(benchmark::State& state) {
+  KalmanFilter kf;
+  for (auto _ : state) {
+    kf.predict(0.25f);
+    benchmark::DoNotOptimize(kf.state());
+    if (kf.distance_m() < 2.0f) kf.reset();
+  }
+}
+BENCHMARK(BM_KalmanPredictOnly);
+
+// The whole per-frame path on two alternating frames that differ enough to pass the gate:
+// decimation of the 160x120 source, gate, the eight measures, fusion and filter.
+void BM_PipelineFullFrame(benchmark::State& state) {
+  Perception<32, 24> per;
+  PerceptionConfig cfg;
+  cfg.gate_enabled = false;
+  if (!per.init(cfg, default_calibration()).ok()) {
+    state.SkipWithError("Perception::init failed");
+    return;
+  }
+  const auto s0 = source_image(99), s1 = source_image(100);
+  Frame32 f;
+  int64_t t = 0;
+  int k = 0;
+  for (auto _ : state) {
+    (void)decimate((k++ & 1) ? s1.view() : s0.view(), DecimateMode::pick, f);
+    t += 250000;
+    benchmark::DoNotOptimize(per.process(f, t, 0.4f));
+  }
+}
+BENCHMARK(BM_PipelineFullFrame);
+
+// A frame the gate skips: decimation, entropy, gate decision, filter prediction.
+void BM_PipelineGatedFrame(benchmark::State& state) {
+  Perception<32, 24> per;
+  if (!per.init(PerceptionConfig{}, default_calibration()).ok()) {
+    state.SkipWithError("Perception::init failed");
+    return;
+  }
+  const auto s0 = source_image(100);
+  Frame32 f;
+  (void)decimate(s0.view(), DecimateMode::pick, f);
+  int64_t t = 0;
+  per.process(f, t, 0.4f);  // first frame: processed, becomes the reference
+  for (auto _ : state) {
+    (void)decimate(s0.view(), DecimateMode::pick, f);
+    t += 250000;
+    const PerceptionOutput& o = per.process(f, t, 0.4f);
+    if (!o.gated) {
+      state.SkipWithError("frame was not gated");
+      return;
+    }
+    benchmark::DoNotOptimize(o);
+  }
+}
+BENCHMARK(BM_PipelineGatedFrame);
+
+}  // namespace
+}  // namespace lrnav
