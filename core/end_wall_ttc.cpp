@@ -53,6 +53,12 @@ DistanceMeasure EndWallTtc<W, H>::measure(float d_pred_m, float d_sd_m, float sp
   }
   if (best < 0 || !(best_age > 0.0f)) return {};
 
+  return measure_window(best, best_age, d, vp_col32, p, horizon_row);
+}
+
+template <int W, int H>
+DistanceMeasure EndWallTtc<W, H>::measure_window(int best, float best_age, float d, float vp_col32,
+                                                 const EndWallParams& p, float horizon_row) const {
   // Window about the vanishing point, in this frame's pixel coordinates.
   constexpr float kDegToRad = 0.017453292519943295f;
   const float unit = static_cast<float>(W) / 32.0f;  // frame pixels per 32-pixel unit
@@ -66,6 +72,7 @@ DistanceMeasure EndWallTtc<W, H>::measure(float d_pred_m, float d_sd_m, float sp
 
   TtcParams t;
   t.refine = p.refine;
+  t.refine_tol = p.refine_tol;
   t.min_mean_g2 = p.min_mean_g2;
   t.foe_x = p.foe_at_vp ? vx : std::numeric_limits<float>::quiet_NaN();
   t.foe_y = hy;

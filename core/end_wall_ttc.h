@@ -46,6 +46,7 @@ struct EndWallParams {
   bool foe_at_vp = true;
   float window_sd = 1.0f;  // the window is sized for d_pred + window_sd * d_sd
   int refine = 2;
+  float refine_tol = 0.002f;
   float min_mean_g2 = 4.0f;
 };
 
@@ -77,6 +78,9 @@ class EndWallTtc {
   std::array<int64_t, kEndWallHistory> t_us_{};
   int head_ = 0;   // index of the newest frame
   int count_ = 0;  // frames held
+  DistanceMeasure measure_window(int best, float best_age, float d, float vp_col32, const EndWallParams& p,
+                                 float horizon_row) const;
+
   mutable float last_baseline_s_ = 0.0f;
   mutable TtcParams last_ttc_{};
 };

@@ -195,7 +195,9 @@ DistanceMeasure measure_ttc(const Frame<W, H>& prev, const Frame<W, H>& cur, flo
     double fge = 0.0;
     window_sums<W, H, float>(warped.data(), cur.px.data(), fx, fy, i0, i1, j0, j1, fgg, fge);
     if (!(fgg > 0.0)) break;
-    s *= scale_of(-fge / fgg);
+    const double step = scale_of(-fge / fgg);
+    s *= step;
+    if (std::fabs(step - 1.0) < static_cast<double>(p.refine_tol)) break;
   }
   if (!(s > 1.0) || !std::isfinite(s)) return out;  // not expanding: no contact ahead
   const double tau_s = static_cast<double>(dt_s) / (s - 1.0);

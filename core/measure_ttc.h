@@ -32,6 +32,8 @@ struct TtcParams {
   // little texture for the least-squares fit.
   float min_mean_g2 = 4.0f;
   int refine = 1;  // Gauss-Newton refinements after the direct estimate (0: eq. 4.1 alone)
+  // Refinement stops early once a step changes the scale by less than this fraction.
+  float refine_tol = 0.002f;
   // Focus of expansion in this frame's pixel coordinates (pixel i's centre is i); NaN: the
   // image centre ((W - 1) / 2, (H - 1) / 2).
   float foe_x = std::numeric_limits<float>::quiet_NaN();
