@@ -23,10 +23,15 @@ struct FilterKey {
 constexpr FilterKey kFilterKeys[] = {
     {"filter.sigma_u_theta", &FilterNoise::sigma_u_theta, true},
     {"filter.sigma_u_d", &FilterNoise::sigma_u_d, true},
+    {"filter.sigma_w_theta", &FilterNoise::sigma_w_theta, false},
+    {"filter.sigma_w_d", &FilterNoise::sigma_w_d, false},
     {"filter.d0_m", &FilterNoise::d0_m, true},
     {"filter.sd_theta0", &FilterNoise::sd_theta0, true},
     {"filter.sd_d0", &FilterNoise::sd_d0, true},
+    {"filter.sd_d_dot0", &FilterNoise::sd_d_dot0, true},
+    {"filter.speed_sd", &FilterNoise::speed_sd, true},
     {"filter.gate_sigma", &FilterNoise::gate_sigma, false},
+    {"filter.huber_k", &FilterNoise::huber_k, false},
     {"filter.outlier_sigma", &FilterNoise::outlier_sigma, true},
     {"filter.outlier_floor_deg", &FilterNoise::outlier_floor_deg, true},
 };
@@ -107,29 +112,31 @@ Calibration default_calibration() {
   // checks that the two agree).
   Calibration c;
   c.hfov_deg = 56.0f;
-  c[MeasureId::col_entropy] = {4.981664f, -4.7832246f, 6566.404f};
+  c[MeasureId::col_entropy] = {-8.884221f, 14.265431f, 25747.914f};
   c.rel_sd[index_of(MeasureId::col_entropy)] = 0.0f;
-  c[MeasureId::col_symmetry] = {3.6950393f, 0.81442684f, 2080.574f};
+  c[MeasureId::col_symmetry] = {-4.86229f, 2.3602812f, 3873.7585f};
   c.rel_sd[index_of(MeasureId::col_symmetry)] = 0.0f;
-  c[MeasureId::col_phase] = {0.879401f, 0.05144359f, 2.0690322f};
+  c[MeasureId::col_phase] = {0.9094432f, 0.058461495f, 2.3069956f};
   c.rel_sd[index_of(MeasureId::col_phase)] = 0.0f;
-  c[MeasureId::col_vp] = {3.499794f, -4.1660237f, 1614.9391f};
+  c[MeasureId::col_vp] = {1.7730832f, -2.1989152f, 212.68474f};
   c.rel_sd[index_of(MeasureId::col_vp)] = 0.0f;
-  c[MeasureId::col_lights] = {1.003397f, -0.09371932f, 6.699526f};
+  c[MeasureId::col_lights] = {1.0023063f, 0.048238166f, 10.700972f};
   c.rel_sd[index_of(MeasureId::col_lights)] = 0.0f;
-  c[MeasureId::dist_ttc] = {1.6716284f, -9.907979f, 280.0514f};
-  c.rel_sd[index_of(MeasureId::dist_ttc)] = 0.0f;
-  c[MeasureId::dist_jeffrey] = {-608.9665f, 28.457518f, 243.90205f};
+  c[MeasureId::dist_ttc] = {1.0f, 0.0f, 0.1f};
+  c.rel_sd[index_of(MeasureId::dist_ttc)] = 0.3f;
+  c[MeasureId::dist_jeffrey] = {-608.9665f, 28.457518f, 8350.0f};
   c.rel_sd[index_of(MeasureId::dist_jeffrey)] = 0.0f;
-  c[MeasureId::dist_entropy] = {-161.11823f, 9.936236f, 143.0333f};
+  c[MeasureId::dist_entropy] = {-161.11823f, 9.936236f, 8350.0f};
   c.rel_sd[index_of(MeasureId::dist_entropy)] = 0.0f;
-  c.filter.sigma_u_theta = 0.3f;
-  c.filter.sigma_u_d = 0.01f;
-  c.filter.d0_m = 15.0f;
+  c.filter.sigma_u_theta = 0.2f;
+  c.filter.sigma_u_d = 0.005f;
+  c.filter.sigma_w_theta = 2.0f;
+  c.filter.sigma_w_d = 0.1f;
+  c.filter.d0_m = 30.0f;
   c.filter.sd_theta0 = 10.0f;
   c.filter.sd_d0 = 10.0f;
   c.filter.gate_sigma = 0.0f;
-  c.filter.outlier_sigma = 2.5f;
+  c.filter.outlier_sigma = 0.5f;
   c.filter.outlier_floor_deg = 4.0f;
   return c;
 }
@@ -165,7 +172,7 @@ Status parse_calibration(const char* text, size_t len, Calibration& out, Calibra
     float v = 0.0f;
     if (!parse_float(val, v)) { err.what = "value is not a finite number"; return Errc::invalid_argument; }
     if (positive && !(v > 0.0f)) { err.what = "value must be positive"; return Errc::invalid_argument; }
-    if ((key == "filter.gate_sigma" || key.ends_with(".rel_sd")) && v < 0.0f) { err.what = "value must not be negative"; return Errc::invalid_argument; }
+    if ((key.starts_with("filter.") || key.ends_with(".rel_sd")) && v < 0.0f) { err.what = "value must not be negative"; return Errc::invalid_argument; }
     if (is_hfov && !(v > 10.0f && v < 170.0f)) { err.what = "hfov_deg must be in (10, 170)"; return Errc::invalid_argument; }
     *target = v;
   }

@@ -34,10 +34,15 @@ struct FilterNoise {
   // more than Table 5.1's 0.03 deg/s per sqrt(s); the values here are fitted by calibrate.
   float sigma_u_theta = 4.0f;   // random heading acceleration, deg/s per sqrt(s)
   float sigma_u_d = 0.05f;      // random change of the closing speed, m/s per sqrt(s)
-  float d0_m = 15.0f;           // initial distance to the end
+  float sigma_w_theta = 0.0f;   // random walk of the heading itself, deg per sqrt(s)
+  float sigma_w_d = 0.1f;       // random walk of the distance itself, m per sqrt(s)
+  float d0_m = 30.0f;           // initial distance to the end (start far: end-wall TTC)
   float sd_theta0 = 10.0f;      // deg
   float sd_d0 = 10.0f;          // m
+  float sd_d_dot0 = 0.02f;      // m/s
+  float speed_sd = 0.02f;       // odometry speed fed to d_dot, m/s
   float gate_sigma = 0.0f;      // filter's innovation gate (0: off; fusion rejects outliers)
+  float huber_k = 2.0f;         // filter's Huber weighting of innovations (0: off)
   // Fusion (core/perception.h): a heading measure further than outlier_sigma of its own
   // sigmas (at least outlier_floor_deg) from the weighted median is dropped for the frame.
   float outlier_sigma = 2.5f;

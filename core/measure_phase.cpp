@@ -102,25 +102,26 @@ ColumnEstimate measure_phase(const Frame<W, H>& f, const FrameStats& st, float h
   PhaseEdges<W, H> e;
   phase_edges<W, H>(f, horizon_row, e);
   if (e.n < 3 || !(e.total > 0.0f)) return est;
-  // Coarse: every column centre.
+  // Coarse: every column centre; then 1/8 pixel within +-1 pixel, then a parabola.
   int best = 0;
   float bests = -1.0f;
   for (int c = 0; c < W; ++c) {
     const float s = phase_score<W, H>(e, horizon_row, static_cast<float>(c));
     if (s > bests) { bests = s; best = c; }
   }
-  // Fine: 1/8 pixel within +-1 pixel, then a parabola.
   constexpr int kFine = 17;
+  constexpr float kStep = 0.125f;
   std::array<float, kFine> fs{};
   int fb = 0;
+  const float base = static_cast<float>(best);
   for (int k = 0; k < kFine; ++k) {
-    const float xv = static_cast<float>(best) + 0.125f * static_cast<float>(k - kFine / 2);
+    const float xv = base + kStep * static_cast<float>(k - kFine / 2);
     fs[k] = phase_score<W, H>(e, horizon_row, xv);
     if (fs[k] > fs[fb]) fb = k;
   }
   float off = 0.0f;
   if (fb > 0 && fb < kFine - 1) off = parabolic_offset(fs[fb - 1], fs[fb], fs[fb + 1]);
-  float col = static_cast<float>(best) + 0.125f * (static_cast<float>(fb - kFine / 2) + off);
+  float col = base + kStep * (static_cast<float>(fb - kFine / 2) + off);
   if (col < -0.5f) col = -0.5f;
   if (col > static_cast<float>(W) - 0.5f) col = static_cast<float>(W) - 0.5f;
   est.col = to_col32<W>(col);

@@ -13,6 +13,7 @@
 #include "core/measure_phase.h"
 #include "core/measure_symmetry.h"
 #include "core/measure_ttc.h"
+#include "core/end_wall_ttc.h"
 #include "core/measure_vanishing_point.h"
 
 namespace lrnav {
@@ -30,6 +31,11 @@ KalmanParams kalman_params_from(const Calibration& cal) {
   k.sd_theta0 = cal.filter.sd_theta0;
   k.sd_d0 = cal.filter.sd_d0;
   k.gate_sigma = cal.filter.gate_sigma;
+  k.sigma_w_theta = cal.filter.sigma_w_theta;
+  k.sigma_w_d = cal.filter.sigma_w_d;
+  k.sd_d_dot0 = cal.filter.sd_d_dot0;
+  k.speed_sd = cal.filter.speed_sd;
+  k.huber_k = cal.filter.huber_k;
   k.rel_sd = cal.rel_sd;
   return k;
 }
@@ -91,6 +97,7 @@ Status Perception<W, H>::init(const PerceptionConfig& cfg, const Calibration& ca
     return Errc::invalid_argument;
   if (!std::isfinite(cfg.horizon_row) || cfg.horizon_row > static_cast<float>(H - 1))
     return Errc::invalid_argument;
+  if (!(std::isfinite(cfg.near_end_m) && cfg.near_end_m >= 0.0f)) return Errc::invalid_argument;
   for (const LinearModel& m : cal.model) {
     if (!std::isfinite(m.gain) || m.gain == 0.0f || !std::isfinite(m.offset) || !finite_positive(m.variance))
       return Errc::invalid_argument;
@@ -101,9 +108,12 @@ Status Perception<W, H>::init(const PerceptionConfig& cfg, const Calibration& ca
   if (Status s = kf_.configure(kp); !s.ok()) return s;
   cfg_ = cfg;
   cal_ = cal;
+  end_wall_params_ = EndWallParams{};
+  end_wall_params_.hfov_deg = cfg.hfov_deg;
   GateParams gp;
   gp.enabled = cfg.gate_enabled;
   gp.threshold = cfg.gate_fraction;
+  gp.max_skips = cfg.gate_max_skips;
   gate_.set_params(gp);
   cal_.hfov_deg = cfg.hfov_deg;
   if (cfg_.horizon_row < 0.0f) cfg_.horizon_row = 0.5f * static_cast<float>(H - 1);
@@ -118,6 +128,7 @@ void Perception<W, H>::reset() {
   has_last_t_ = false;
   has_prev_frame_ = false;
   kf_.reset();
+  end_wall_.reset();
   out_ = PerceptionOutput{};
 }
 
@@ -157,9 +168,11 @@ const PerceptionOutput& Perception<W, H>::process(const Frame<W, H>& frame, int6
     return o;
   }
 
+  end_wall_.push(frame, t_us);  // every informative frame, gated or not
   if (gate_.decide(o.entropy) == GateDecision::skip) {
     o.gated = true;
     kf_.step(dt, Observations{}, true);
+    kf_.observe_speed(speed_mps);
     last_t_us_ = t_us;
     has_last_t_ = true;
     o.valid = true;
@@ -192,19 +205,25 @@ const PerceptionOutput& Perception<W, H>::process(const Frame<W, H>& frame, int6
   o.heading_raw_valid = fuse_headings(o.col_heading_deg, hv, weight, sigma, cal_.filter.outlier_sigma,
                                       cal_.filter.outlier_floor_deg, fused, o.col_used);
   o.heading_raw_deg = o.heading_raw_valid ? fused : 0.0f;
-  for (int i = 0; i < kHeadingMeasures; ++i) {
-    z[i].valid = o.col_used[i];
-    z[i].value = psi[i];
-    z[i].weight = 1.0f;
-  }
 
-  // The three distance measures, against the last fully processed frame.
-  if (has_prev_frame_ && t_us > prev_frame_t_us_) {
-    const float fdt = static_cast<float>(t_us - prev_frame_t_us_) * 1e-6f;
-    const DistanceMeasure ttc = ttc_distance_m(measure_ttc(prev_frame_, frame, fdt), speed_mps);
-    const DistanceMeasure jd = measure_jeffrey(prev_frame_, frame);
-    const DistanceMeasure ed = measure_entropy_diff(prev_frame_, frame);
-    const DistanceMeasure dm[kDistanceMeasures] = {ttc, jd, ed};
+  // The three distance measures. Time-to-collision is that of the end wall (core/end_wall_ttc.h),
+  // in a window about the vanishing point sized from the filter's predicted distance; the
+  // Jeffrey divergence and the entropy difference compare with the last processed frame.
+  kf_.predict(dt);
+  {
+    const float f32 = 16.0f / std::tan(0.5f * cal_.hfov_deg * 0.0174532925f);
+    const float h = o.heading_raw_valid ? o.heading_raw_deg : kf_.heading_deg();
+    float vp_col32 = 15.5f - f32 * std::tan(h * 0.0174532925f);
+    if (!std::isfinite(vp_col32)) vp_col32 = 15.5f;
+    const float hr32 = hr;  // horizon row in this frame's pixels
+    DistanceMeasure dm[kDistanceMeasures] = {};
+    dm[0] = ttc_distance_m(end_wall_.measure(kf_.distance_m(), kf_.distance_sd_m(), speed_mps, vp_col32,
+                                             end_wall_params_, hr32),
+                           speed_mps);
+    if (has_prev_frame_ && t_us > prev_frame_t_us_) {
+      dm[1] = measure_jeffrey(prev_frame_, frame);
+      dm[2] = measure_entropy_diff(prev_frame_, frame);
+    }
     for (int k = 0; k < kDistanceMeasures; ++k) {
       const size_t i = static_cast<size_t>(kHeadingMeasures + k);
       if (!dm[k].valid || !std::isfinite(dm[k].value)) continue;
@@ -219,7 +238,20 @@ const PerceptionOutput& Perception<W, H>::process(const Frame<W, H>& frame, int6
     }
   }
 
-  kf_.step(dt, z, false);
+  // Heading observations, de-weighted near the end wall (PerceptionConfig::near_end_m).
+  float hw = 1.0f;
+  const float dp = kf_.distance_m();
+  if (cfg_.near_end_m > 0.0f && std::isfinite(dp) && dp < cfg_.near_end_m) {
+    const float r = dp > 0.0f ? dp / cfg_.near_end_m : 0.0f;
+    hw = r * r * r * r;
+  }
+  for (int i = 0; i < kHeadingMeasures; ++i) {
+    z[i].valid = o.col_used[i] && hw > 1e-4f;
+    z[i].value = psi[i];
+    z[i].weight = hw;
+  }
+  kf_.update(z);
+  kf_.observe_speed(speed_mps);
   last_t_us_ = t_us;
   has_last_t_ = true;
   prev_frame_ = frame;

@@ -10,6 +10,7 @@
 #include <cstdint>
 
 #include "core/calibration.h"
+#include "core/end_wall_ttc.h"
 #include "core/column_estimate.h"
 #include "core/frame.h"
 #include "core/gate.h"
@@ -24,8 +25,16 @@ struct PerceptionConfig {
   float hfov_deg = 56.0f;      // horizontal field of view; overrides the calibration's
   bool gate_enabled = true;    // rapid perception (section 8.4)
   float gate_fraction = 0.01f; // gate threshold, fraction of the corridor's first-frame entropy
+  // Process at least every (max_skips + 1)-th frame; 0: no limit (the dissertation's gate).
+  // 1 bounds the filter's coasting to one frame: on the drive sets the filtered heading MAE
+  // is 1.36 deg with 1 and 1.52 deg without a limit (docs/accuracy.md).
+  uint16_t gate_max_skips = 1;
   float horizon_row = -1.0f;   // horizon row in frame pixels; < 0: (H - 1) / 2 (level camera)
   LightsParams lights{};
+  // Near the end wall the corridor's converging lines leave the frame and the heading
+  // measures read the end wall's own edges: within near_end_m of the end (by the filter's
+  // predicted distance) their filter weight falls as (d / near_end_m)^4. 0 disables it.
+  float near_end_m = 3.5f;
 };
 
 struct PerceptionOutput {
@@ -83,6 +92,8 @@ class Perception {
   int64_t prev_frame_t_us_ = 0;
   bool has_prev_frame_ = false;
   KalmanFilter kf_{};
+  EndWallTtc<W, H> end_wall_{};          // frame history for the end-wall time-to-collision
+  EndWallParams end_wall_params_{};
 };
 
 }  // namespace lrnav

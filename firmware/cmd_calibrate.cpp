@@ -55,7 +55,7 @@ bool least_squares(const std::vector<double>& x, const std::vector<double>& y, c
 // truth = gain * value + offset with gain = 1 / a, offset = -b / a and the residual variance
 // carried into state units (/ a^2). Regressing the truth on the value instead would shrink
 // the gain of every noisy measure towards 0 (regression dilution).
-Fit robust_fit(const Pairs& p) {
+Fit robust_fit(const Pairs& p, double kClipDeg) {
   Fit f;
   std::vector<bool> use(p.x.size(), true);
   double ga = 0, gb = 0;
@@ -70,17 +70,27 @@ Fit robust_fit(const Pairs& p) {
     for (size_t i = 0; i < r.size(); ++i) use[i] = r[i] <= lim;
     if (!least_squares(p.y, p.x, use, ga, gb)) return f;
   }
+  // Variance for the filter and the fusion weights: the mean squared residual over all
+  // points with each residual clipped at max(3 robust sigmas, kClip) (in the measure's units
+  // converted to state units below). A measure that is precise but often wrong (the lamps
+  // near the end of a corridor) is then not trusted more than its outlier rate allows, while
+  // a single wild value cannot blow the variance up.
+  std::vector<double> kept;
+  for (size_t i = 0; i < r.size(); ++i) if (use[i]) kept.push_back(r[i]);
+  const double sigma_in = 1.4826 * percentile(kept, 0.5);
+  const double clip = std::max(3.0 * sigma_in, kClipDeg * std::fabs(ga));
   double ss = 0;
   for (size_t i = 0; i < p.x.size(); ++i) {
-    if (!use[i]) { ++f.outliers; continue; }
-    const double e = p.x[i] - (ga * p.y[i] + gb);
+    if (!use[i]) ++f.outliers;
+    else ++f.n;
+    const double e = std::min(std::fabs(p.x[i] - (ga * p.y[i] + gb)), clip);
     ss += e * e;
-    ++f.n;
   }
+  const size_t all = f.n + f.outliers;
   if (!(std::fabs(ga) > 1e-6)) return f;
   f.gain = 1.0 / ga;
   f.offset = -gb / ga;
-  f.variance = std::max(ss / static_cast<double>(f.n > 2 ? f.n - 2 : 1) / (ga * ga), 1e-4);
+  f.variance = std::max(ss / static_cast<double>(all > 2 ? all - 2 : 1) / (ga * ga), 1e-4);
   f.ok = std::isfinite(f.gain) && std::isfinite(f.offset) && std::isfinite(f.variance) && f.variance < 1e8;
   return f;
 }
@@ -136,18 +146,29 @@ int cmd_calibrate(int argc, char** argv) {
   a.option("--base", "FILE", "start from this calibration instead of the built-in defaults");
   a.option("--dist-min", "M", "smallest true distance used for the distance fits", "1.0");
   a.option("--dist-max", "M", "largest true distance used for the distance fits", "12");
+  a.option("--heading-min-dist", "M", "fit the heading models on frames at least this far from the end", "3");
+  a.option("--decimate", "MODE", "area (default) or pick", "area");
   a.flag("--no-gate", "fit on every frame (disable the rapid-perception gate)");
+  a.option("--fit", "WHAT", "which models to fit: all, heading or distance", "all");
   a.flag("--tune-filter", "also grid-search the filter's dynamic noise on the drive sets");
   if (!a.parse(argc, argv)) return a.help_requested() ? 0 : 2;
   if (a.positional().empty()) {
     std::fprintf(stderr, "lrnav calibrate: expected at least one DIR (see 'lrnav calibrate --help')\n");
     return 2;
   }
-  double dmin = 0, dmax = 0;
-  if (!a.get_double("--dist-min", 0.0, 100.0, dmin) || !a.get_double("--dist-max", 0.0, 1000.0, dmax)) return 2;
+  double dmin = 0, dmax = 0, hmin = 0;
+  if (!a.get_double("--dist-min", 0.0, 100.0, dmin) || !a.get_double("--dist-max", 0.0, 1000.0, dmax) ||
+      !a.get_double("--heading-min-dist", 0.0, 1000.0, hmin))
+    return 2;
   ReplayOptions base;
   base.quiet = true;
   base.perception.gate_enabled = !a.has("--no-gate");
+  const std::string mode = a.value("--decimate");
+  if (mode == "pick") base.mode = DecimateMode::pick;
+  else if (mode != "area") {
+    std::fprintf(stderr, "lrnav calibrate: --decimate must be 'pick' or 'area', not '%s'\n", mode.c_str());
+    return 2;
+  }
   std::string err;
   if (a.has("--base") && !load_calibration(a.value("--base"), base.calibration, err)) {
     std::fprintf(stderr, "lrnav calibrate: %s\n", err.c_str());
@@ -175,7 +196,7 @@ int cmd_calibrate(int argc, char** argv) {
       const PerceptionOutput& o = recs[k].out;
       if (!recs[k].read_ok || !o.valid || o.gated) continue;
       const double yaw = s.truth.at(k, cyaw), dist = s.truth.at(k, cdist);
-      if (std::isfinite(yaw)) {
+      if (std::isfinite(yaw) && !(std::isfinite(dist) && dist < hmin)) {
         for (int i = 0; i < kHeadingMeasures; ++i) {
           if (!o.col[i].valid) continue;
           pairs[i].x.push_back(pinhole_heading_deg(o.col[i].col, static_cast<float>(s.meta.hfov_deg)));
@@ -191,11 +212,17 @@ int cmd_calibrate(int argc, char** argv) {
       }
     }
   }
+  const std::string what = a.value("--fit");
+  if (what != "all" && what != "heading" && what != "distance") {
+    std::fprintf(stderr, "lrnav calibrate: --fit must be all, heading or distance, not '%s'\n", what.c_str());
+    return 2;
+  }
   Calibration cal = base.calibration;
   std::fprintf(stderr, "%-14s %6s %9s %9s %9s %8s\n", "measure", "n", "gain", "offset", "sd", "outliers");
   for (int i = 0; i < kMeasures; ++i) {
     const char* name = measure_name(static_cast<MeasureId>(i));
-    const Fit f = robust_fit(pairs[i]);
+    if ((what == "heading" && i >= kHeadingMeasures) || (what == "distance" && i < kHeadingMeasures)) continue;
+    const Fit f = robust_fit(pairs[i], i < kHeadingMeasures ? 10.0 : 5.0);
     if (!f.ok) {
       std::fprintf(stderr, "%-14s %6zu  (too few valid points: keeping the base model)\n", name, pairs[i].x.size());
       continue;
@@ -207,17 +234,34 @@ int cmd_calibrate(int argc, char** argv) {
   if (a.has("--tune-filter")) {
     ReplayOptions opt = base;
     opt.calibration = cal;
-    const float su_theta[] = {0.05f, 0.1f, 0.2f, 0.3f, 0.5f, 0.75f, 1.0f, 1.5f, 2.0f, 3.0f, 4.0f, 6.0f};
-    float best_t = cal.filter.sigma_u_theta;
+    const float su_theta[] = {0.05f, 0.1f, 0.2f, 0.3f, 0.5f, 1.0f, 2.0f};
+    const float sw_theta[] = {0.0f, 0.25f, 0.5f, 1.0f, 1.5f, 2.0f};
+    float best_t = cal.filter.sigma_u_theta, best_w = cal.filter.sigma_w_theta;
     double best = 1e9;
-    for (float st : su_theta) {
-      opt.calibration.filter.sigma_u_theta = st;
-      const DriveScore d = score_drives(sets, opt);
-      if (d.ok && d.heading_mae < best) { best = d.heading_mae; best_t = st; }
-    }
+    for (float st : su_theta)
+      for (float sw : sw_theta) {
+        opt.calibration.filter.sigma_u_theta = st;
+        opt.calibration.filter.sigma_w_theta = sw;
+        const DriveScore d = score_drives(sets, opt);
+        if (d.ok && d.heading_mae < best) { best = d.heading_mae; best_t = st; best_w = sw; }
+      }
     opt.calibration.filter.sigma_u_theta = best_t;
+    opt.calibration.filter.sigma_w_theta = best_w;
+    cal.filter.sigma_w_theta = best_w;
+    std::fprintf(stderr, "filter.sigma_w_theta = %g\n", best_w);
+    const float osig[] = {0.5f, 0.75f, 1.0f, 1.5f, 2.5f};
+    float best_o = cal.filter.outlier_sigma;
+    double best_om = 1e9;
+    for (float os : osig) {
+      opt.calibration.filter.outlier_sigma = os;
+      const DriveScore d = score_drives(sets, opt);
+      if (d.ok && d.heading_mae < best_om) { best_om = d.heading_mae; best_o = os; }
+    }
+    opt.calibration.filter.outlier_sigma = best_o;
+    cal.filter.outlier_sigma = best_o;
+    std::fprintf(stderr, "filter.outlier_sigma = %g (drive heading MAE %.3f deg)\n", best_o, best_om);
     std::fprintf(stderr, "filter.sigma_u_theta = %g (drive heading MAE %.3f deg)\n", best_t, best);
-    const float su_d[] = {0.01f, 0.02f, 0.05f, 0.1f, 0.2f};
+    const float su_d[] = {0.005f, 0.01f, 0.02f, 0.05f};
     float best_d = cal.filter.sigma_u_d;
     best = 1e9;
     for (float sd : su_d) {

@@ -150,10 +150,11 @@ int cmd_eval(int argc, char** argv) {
   Args a("eval", "DIR... [options]");
   a.option("--calib", "FILE", "calibration file (default: built-in 56 deg calibration)");
   a.flag("--no-gate", "process every frame (disable the rapid-perception gate)");
+  a.option("--gate-max-skips", "N", "process at least one frame in N+1 (0: no limit, the dissertation's gate)", "1");
   a.option("--csv", "FILE", "write the scores here instead of stdout");
   a.option("--frames", "FILE", "also write every set's replay CSV rows, with the set name and truth");
   a.flag("--per-set-only", "omit the pooled ALL rows");
-  a.option("--decimate", "MODE", "pick (default, no smoothing) or area", "pick");
+  a.option("--decimate", "MODE", "area (default: box average) or pick (no smoothing, the dissertation's)", "area");
   a.flag("--check", "exit 1 when a pooled figure misses issue 2's accuracy targets");
   if (!a.parse(argc, argv)) return a.help_requested() ? 0 : 2;
   if (a.positional().empty()) {
@@ -162,9 +163,12 @@ int cmd_eval(int argc, char** argv) {
   }
   ReplayOptions base;
   base.perception.gate_enabled = !a.has("--no-gate");
+  long max_skips = 0;
+  if (!a.get_int("--gate-max-skips", 0, 1000, max_skips)) return 2;
+  base.perception.gate_max_skips = static_cast<uint16_t>(max_skips);
   const std::string mode = a.value("--decimate");
-  if (mode == "area") base.mode = DecimateMode::area;
-  else if (mode != "pick") {
+  if (mode == "pick") base.mode = DecimateMode::pick;
+  else if (mode != "area") {
     std::fprintf(stderr, "lrnav eval: --decimate must be 'pick' or 'area', not '%s'\n", mode.c_str());
     return 2;
   }

@@ -17,8 +17,9 @@ int cmd_replay(int argc, char** argv) {
   a.option("--speed", "M_PER_S", "forward speed of the robot", "0.4");
   a.option("--calib", "FILE", "calibration file (default: built-in 56 deg calibration)");
   a.flag("--no-gate", "process every frame (disable the rapid-perception gate)");
+  a.option("--gate-max-skips", "N", "process at least one frame in N+1 (0: no limit, the dissertation's gate)", "1");
   a.option("--csv", "FILE", "write the CSV here instead of stdout");
-  a.option("--decimate", "MODE", "pick (default, no smoothing) or area", "pick");
+  a.option("--decimate", "MODE", "area (default: box average) or pick (no smoothing, the dissertation's)", "area");
   if (!a.parse(argc, argv)) return a.help_requested() ? 0 : 2;
   if (a.positional().size() != 1) {
     std::fprintf(stderr, "lrnav replay: expected exactly one DIR (see 'lrnav replay --help')\n");
@@ -40,6 +41,9 @@ int cmd_replay(int argc, char** argv) {
   opt.speed_mps = speed;
   opt.perception.hfov_deg = static_cast<float>(hfov);
   opt.perception.gate_enabled = !a.has("--no-gate");
+  long max_skips = 0;
+  if (!a.get_int("--gate-max-skips", 0, 1000, max_skips)) return 2;
+  opt.perception.gate_max_skips = static_cast<uint16_t>(max_skips);
   std::string err;
   if (a.has("--calib") && !load_calibration(a.value("--calib"), opt.calibration, err)) {
     std::fprintf(stderr, "lrnav replay: %s\n", err.c_str());

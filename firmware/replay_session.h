@@ -21,7 +21,9 @@ struct ReplayOptions {
   Calibration calibration = default_calibration();
   double fps = 4.0;
   double speed_mps = 0.4;
-  DecimateMode mode = DecimateMode::pick;
+  // Area averaging by default: the end-wall time-to-collision needs it (picked pixels alias),
+  // and the heading measures lose almost nothing (docs/accuracy.md).
+  DecimateMode mode = DecimateMode::area;
   bool quiet = false;  // do not print bad files on stderr
 };
 
