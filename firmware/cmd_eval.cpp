@@ -5,7 +5,8 @@
 // columns:  set,group,quantity,metric,value
 //   quantity: col_entropy .. col_lights (calibrated per-measure heading), heading_raw
 //   (fused per frame), heading (filtered), dist_ttc, dist_jeffrey, dist_entropy, distance
-//   (filtered), proc; metric: n, coverage_pct, mae, p95, sign_ok_pct, sign_n, median_rel.
+//   (filtered), pinhole_entropy .. pinhole_lights (a measure's column as a pinhole angle,
+//   before its calibrated model), proc; metric: n, coverage_pct, mae, p95, sign_ok_pct, sign_n, median_rel.
 // Rows of set "ALL" pool the frames of every set of a group (drive, orientation, hard, ...).
 // --check compares the pooled figures with issue 2's targets and exits 1 when one fails.
 #include <cmath>
@@ -36,14 +37,18 @@ struct SetScore {
 
 const char* kQuantities[] = {"col_entropy", "col_symmetry", "col_phase", "col_vp", "col_lights",
                              "heading_raw", "heading",      "dist_ttc",  "dist_jeffrey", "dist_entropy",
-                             "distance"};
+                             "distance",
+                             // the measures' pinhole angles before their calibrated models
+                             "pinhole_entropy", "pinhole_symmetry", "pinhole_phase", "pinhole_vp",
+                             "pinhole_lights"};
+constexpr int kPinholeFirst = 11;
 
 std::string group_of(const std::string& name, const SetMeta& m) {
   if (name.rfind("hard_", 0) == 0) return "hard";
   return m.kind.empty() ? "other" : m.kind;
 }
 
-void score(const std::vector<FrameRecord>& recs, const TruthTable& t, SetScore& s) {
+void score(const std::vector<FrameRecord>& recs, const TruthTable& t, float hfov_deg, SetScore& s) {
   const int cyaw = t.column("yaw_deg"), cdist = t.column("dist_to_end_m"), cframe = t.column("frame");
   for (size_t r = 0; r < t.rows.size(); ++r) {
     const double fr = cframe >= 0 ? t.at(r, cframe) : static_cast<double>(r);
@@ -56,9 +61,14 @@ void score(const std::vector<FrameRecord>& recs, const TruthTable& t, SetScore& 
       for (int i = 0; i < kHeadingMeasures; ++i) {
         ErrorStats& e = s.q[kQuantities[i]];
         ++e.frames;
+        ErrorStats& ph = s.q[kQuantities[kPinholeFirst + i]];
+        ++ph.frames;
         if (ok && o.col[i].valid) {
           e.add(o.col_heading_deg[i], yaw);
           if (std::fabs(yaw) >= kSignMinYaw) e.add_sign(o.col_heading_deg[i], yaw);
+          const double psi = pinhole_heading_deg(o.col[i].col, hfov_deg);
+          ph.add(psi, yaw);
+          if (std::fabs(yaw) >= kSignMinYaw) ph.add_sign(psi, yaw);
         }
       }
       ErrorStats& raw = s.q["heading_raw"];
@@ -210,7 +220,7 @@ int cmd_eval(int argc, char** argv) {
     SetScore s;
     s.name = set_name(dir);
     s.group = group_of(s.name, meta);
-    score(recs, truth, s);
+    score(recs, truth, static_cast<float>(meta.hfov_deg), s);
     print_set(out, s);
     if (frames) {
       const int cyaw = truth.column("yaw_deg"), cdist = truth.column("dist_to_end_m");
