@@ -19,7 +19,7 @@
 namespace lrnav {
 
 inline constexpr int kVpBins = 8;
-inline constexpr int kVpRowSlack = 2;
+inline constexpr int kVpRowSlack = 1;
 
 // MI (bits) for every column offset ox = 0 .. W/2 at the best row offset. Returns W/2 + 1.
 template <int W, int H>
