@@ -102,14 +102,14 @@ ColumnEstimate measure_phase(const Frame<W, H>& f, const FrameStats& st, float h
   PhaseEdges<W, H> e;
   phase_edges<W, H>(f, horizon_row, e);
   if (e.n < 3 || !(e.total > 0.0f)) return est;
-  // Coarse: every column centre; then 1/8 pixel within +-1 pixel, then a parabola.
+  // Coarse: every column centre; then 1/8 pixel within +-1/2 pixel, then a parabola.
   int best = 0;
   float bests = -1.0f;
   for (int c = 0; c < W; ++c) {
     const float s = phase_score<W, H>(e, horizon_row, static_cast<float>(c));
     if (s > bests) { bests = s; best = c; }
   }
-  constexpr int kFine = 17;
+  constexpr int kFine = 9;
   constexpr float kStep = 0.125f;
   std::array<float, kFine> fs{};
   int fb = 0;

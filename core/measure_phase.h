@@ -14,7 +14,7 @@
 //      within 1.5 rows of the horizon are left out.
 //   3. AP(xv) = sum_edge |g| c k(sin a), a the angle between the edge direction and the ray
 //      from the pixel to (xv, y_h), k(s) = max(0, 1 - (s / s0)^2), s0 = sin 12 deg.
-//   4. Column = argmax AP over a 1-pixel grid, refined on a 0.125-pixel grid within +-1 pixel
+//   4. Column = argmax AP over a 1-pixel grid, refined on a 0.125-pixel grid within +-1/2 pixel
 //      and by a parabola. Confidence = the share of edge weight that agrees at the peak.
 // docs/algorithms/heading.md explains why this replaces the slice sum.
 #pragma once
