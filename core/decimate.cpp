@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "core/decimate.h"
 
+#include <array>
+#include <cstddef>
+
 #include "core/frame_sizes.h"
 
 namespace lrnav {
@@ -20,18 +23,48 @@ Status decimate(const GreyView& src, DecimateMode mode, Frame<W, H>& out) {
     }
     return {};
   }
+  // Area: column bounds computed once. Each output row first sums its source rows column by
+  // column (sequential, vectorisable), then sums each footprint's columns: about 4x faster
+  // than summing footprint by footprint. Sources wider than kMaxAreaWidth (or footprints
+  // taller than 257 rows, which could overflow the 16-bit column sums) take the plain loop.
+  constexpr int kMaxAreaWidth = 4096;
+  std::array<int, W + 1> xb{};
+  for (int x = 0; x <= W; ++x) xb[static_cast<size_t>(x)] = static_cast<int>(static_cast<int64_t>(x) * src.width / W);
+  const ptrdiff_t step = src.pixel_step;
+  const bool fast = src.width <= kMaxAreaWidth && (src.height + H - 1) / H <= 257;
+  std::array<uint16_t, kMaxAreaWidth> col;
   for (int y = 0; y < H; ++y) {
     const int y0 = static_cast<int>(static_cast<int64_t>(y) * src.height / H);
     const int y1 = static_cast<int>(static_cast<int64_t>(y + 1) * src.height / H);
+    uint8_t* drow = out.row(y);
+    if (fast) {
+      const size_t w = static_cast<size_t>(src.width);
+      for (size_t sx = 0; sx < w; ++sx) col[sx] = 0;
+      for (int sy = y0; sy < y1; ++sy) {
+        const uint8_t* srow = src.data + static_cast<ptrdiff_t>(sy) * src.stride;
+        if (step == 1) {
+          for (size_t sx = 0; sx < w; ++sx) col[sx] = static_cast<uint16_t>(col[sx] + srow[sx]);
+        } else {
+          for (size_t sx = 0; sx < w; ++sx) col[sx] = static_cast<uint16_t>(col[sx] + srow[static_cast<ptrdiff_t>(sx) * step]);
+        }
+      }
+      for (int x = 0; x < W; ++x) {
+        uint32_t sum = 0;
+        for (int sx = xb[static_cast<size_t>(x)]; sx < xb[static_cast<size_t>(x) + 1]; ++sx) sum += col[static_cast<size_t>(sx)];
+        const uint32_t n = static_cast<uint32_t>((y1 - y0) * (xb[static_cast<size_t>(x) + 1] - xb[static_cast<size_t>(x)]));
+        drow[x] = static_cast<uint8_t>((sum + n / 2) / n);
+      }
+      continue;
+    }
     for (int x = 0; x < W; ++x) {
-      const int x0 = static_cast<int>(static_cast<int64_t>(x) * src.width / W);
-      const int x1 = static_cast<int>(static_cast<int64_t>(x + 1) * src.width / W);
+      const int x0 = xb[static_cast<size_t>(x)];
+      const int x1 = xb[static_cast<size_t>(x) + 1];
       uint32_t sum = 0;
       for (int sy = y0; sy < y1; ++sy) {
         for (int sx = x0; sx < x1; ++sx) sum += src.at(sx, sy);
       }
       const uint32_t n = static_cast<uint32_t>((y1 - y0) * (x1 - x0));
-      out.at(x, y) = static_cast<uint8_t>((sum + n / 2) / n);
+      drow[x] = static_cast<uint8_t>((sum + n / 2) / n);
     }
   }
   return {};

@@ -165,42 +165,45 @@ void BM_KalmanPredictOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_KalmanPredictOnly);
 
-// The whole per-frame path on two alternating frames that differ enough to pass the gate:
-// decimation of the 160x120 source, gate, the eight measures, fusion and filter.
+// The per-frame path after decimation (decimation is benchmarked above, as Table 8.1
+// lists downsampling apart): Perception::process with the gate off, i.e. entropy, the eight
+// measures (end-wall TTC over the frame history), fusion and filter, on area-decimated
+// frames 99 and 100 of drive_00c in turn (about 6 m from the end).
 void BM_PipelineFullFrame(benchmark::State& state) {
-  Perception<32, 24> per;
+  static Perception<32, 24> per;
   PerceptionConfig cfg;
   cfg.gate_enabled = false;
   if (!per.init(cfg, default_calibration()).ok()) {
     state.SkipWithError("Perception::init failed");
     return;
   }
-  const auto s0 = source_image(99), s1 = source_image(100);
-  Frame32 f;
+  std::array<Frame32, 2> f{};
+  (void)decimate(source_image(99).view(), DecimateMode::area, f[0]);
+  (void)decimate(source_image(100).view(), DecimateMode::area, f[1]);
   int64_t t = 0;
-  int k = 0;
+  size_t k = 0;
   for (auto _ : state) {
-    (void)decimate((k++ & 1) ? s1.view() : s0.view(), DecimateMode::pick, f);
     t += 250000;
-    benchmark::DoNotOptimize(per.process(f, t, 0.4f));
+    benchmark::DoNotOptimize(per.process(f[k++ & 1], t, 0.4f));
   }
 }
 BENCHMARK(BM_PipelineFullFrame);
 
-// A frame the gate skips: decimation, entropy, gate decision, filter prediction.
+// A frame the gate skips: entropy, gate decision, history push, filter prediction and
+// speed observation.
 void BM_PipelineGatedFrame(benchmark::State& state) {
-  Perception<32, 24> per;
-  if (!per.init(PerceptionConfig{}, default_calibration()).ok()) {
+  static Perception<32, 24> per;
+  PerceptionConfig cfg;
+  cfg.gate_max_skips = 0;  // the cost of a gated frame: never force processing
+  if (!per.init(cfg, default_calibration()).ok()) {
     state.SkipWithError("Perception::init failed");
     return;
   }
-  const auto s0 = source_image(100);
   Frame32 f;
-  (void)decimate(s0.view(), DecimateMode::pick, f);
+  (void)decimate(source_image(100).view(), DecimateMode::area, f);
   int64_t t = 0;
   per.process(f, t, 0.4f);  // first frame: processed, becomes the reference
   for (auto _ : state) {
-    (void)decimate(s0.view(), DecimateMode::pick, f);
     t += 250000;
     const PerceptionOutput& o = per.process(f, t, 0.4f);
     if (!o.gated) {
