@@ -266,5 +266,83 @@ TEST(KalmanFilter, ResetDistanceKeepsHeading) {
   EXPECT_FLOAT_EQ(kf.heading_deg(), p.theta0_deg);
 }
 
+TEST(KalmanFilter, ObservedSpeedPinsTheClosingRate) {
+  KalmanParams p = test_params();
+  p.d_dot0 = 0.0f;
+  p.sd_d_dot0 = 1.0f;
+  KalmanFilter kf(p);
+  for (int k = 0; k < 20; ++k) {
+    kf.predict(0.25f);
+    EXPECT_TRUE(kf.observe_speed(0.4f));
+  }
+  EXPECT_NEAR(kf.state()(KalmanFilter::kDistDot), -0.4f, 0.01f);
+  EXPECT_LE(std::sqrt(kf.covariance()(KalmanFilter::kDistDot, KalmanFilter::kDistDot)), p.speed_sd);
+  const KalmanFilter::Vec4 x = kf.state();
+  EXPECT_FALSE(kf.observe_speed(kNaN));
+  EXPECT_FALSE(kf.observe_speed(-0.1f));
+  EXPECT_FALSE(kf.observe_speed(kInf));
+  EXPECT_EQ(kf.state(), x);
+}
+
+TEST(KalmanFilter, HuberWeightingBoundsButNeverIgnoresAnOutlier) {
+  KalmanParams plain = test_params();
+  plain.sd_d0 = 1.0f;
+  KalmanParams robust = plain;
+  robust.huber_k = 2.0f;
+  KalmanFilter a(plain), b(robust);
+  const size_t ttc = index_of(MeasureId::dist_ttc);
+  Observations z{};
+  z[ttc] = Observation{raw_of(plain.model[ttc], 35.0f), 1.0f, true};  // 20 m beyond the prediction
+  a.update(z);
+  b.update(z);
+  const float moved_plain = a.distance_m() - 15.0f;
+  const float moved_robust = b.distance_m() - 15.0f;
+  EXPECT_GT(moved_plain, 10.0f);
+  EXPECT_GT(moved_robust, 0.0f);
+  EXPECT_LT(moved_robust, 0.3f * moved_plain);
+  // an inlier is treated alike
+  KalmanFilter c(plain), e(robust);
+  z[ttc] = Observation{raw_of(plain.model[ttc], 15.5f), 1.0f, true};
+  c.update(z);
+  e.update(z);
+  EXPECT_FLOAT_EQ(c.distance_m(), e.distance_m());
+}
+
+TEST(KalmanFilter, RelativeNoiseWeighsFarReadingsLess) {
+  KalmanParams p = test_params();
+  KalmanParams rel = p;
+  rel.rel_sd[index_of(MeasureId::dist_ttc)] = 0.3f;
+  const size_t ttc = index_of(MeasureId::dist_ttc);
+  Observations z{};
+  z[ttc] = Observation{raw_of(p.model[ttc], 18.0f), 1.0f, true};
+  KalmanFilter a(p), b(rel);
+  a.update(z);
+  b.update(z);
+  // R = 0.5 + (0.3 * max(15, 18))^2 = 29.7 instead of 0.5: a smaller step towards 18 m
+  EXPECT_GT(a.distance_m() - 15.0f, b.distance_m() - 15.0f);
+  EXPECT_GT(b.distance_m(), 15.0f);
+  const float p0 = 100.0f;  // sd_d0^2
+  EXPECT_NEAR(b.distance_m(), 15.0f + 3.0f * p0 / (p0 + 29.66f), 0.05f);
+}
+
+TEST(KalmanFilter, RandomWalkNoiseGrowsTheDistanceVariance) {
+  KalmanParams p = test_params();
+  p.sigma_w_d = 0.2f;
+  p.sigma_w_theta = 1.0f;
+  KalmanFilter kf(p);
+  const KalmanFilter::Mat4 before = kf.covariance();
+  kf.predict(0.5f);
+  const KalmanFilter::Mat4& after = kf.covariance();
+  // Phi P Phi^T adds T^2 P_dotdot to the position variance; the random walk adds sw^2 T.
+  EXPECT_NEAR(after(KalmanFilter::kDist, KalmanFilter::kDist),
+              before(KalmanFilter::kDist, KalmanFilter::kDist) + 0.25f * before(KalmanFilter::kDistDot, KalmanFilter::kDistDot) +
+                  0.04f * 0.5f,
+              1e-4f);
+  EXPECT_NEAR(after(KalmanFilter::kTheta, KalmanFilter::kTheta),
+              before(KalmanFilter::kTheta, KalmanFilter::kTheta) +
+                  0.25f * before(KalmanFilter::kThetaDot, KalmanFilter::kThetaDot) + 1.0f * 0.5f,
+              1e-3f);
+}
+
 }  // namespace
 }  // namespace lrnav
