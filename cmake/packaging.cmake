@@ -1,6 +1,9 @@
 # Installation layout and the Debian package (CPack DEB) for amd64, arm64 and armhf.
 # Install prefix /usr for the package; configuration under /etc/lrnav.
 include(GNUInstallDirs)
+# `make install` and CPack install what is built; they do not rebuild the whole tree first
+# (the package test runs after the build).
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 
 install(FILES ${PROJECT_SOURCE_DIR}/firmware/lrnav.service DESTINATION lib/systemd/system)
 foreach(cfg lrnav.toml)
