@@ -115,13 +115,15 @@ ColumnEstimate measure_phase(const Frame<W, H>& f, const FrameStats& st, float h
   int fb = 0;
   const float base = static_cast<float>(best);
   for (int k = 0; k < kFine; ++k) {
-    const float xv = base + kStep * static_cast<float>(k - kFine / 2);
+    const int dk = k - kFine / 2;
+    const float xv = base + kStep * static_cast<float>(dk);
     fs[k] = phase_score<W, H>(e, horizon_row, xv);
     if (fs[k] > fs[fb]) fb = k;
   }
   float off = 0.0f;
   if (fb > 0 && fb < kFine - 1) off = parabolic_offset(fs[fb - 1], fs[fb], fs[fb + 1]);
-  float col = base + kStep * (static_cast<float>(fb - kFine / 2) + off);
+  const int dfb = fb - kFine / 2;
+  float col = base + kStep * (static_cast<float>(dfb) + off);
   if (col < -0.5f) col = -0.5f;
   if (col > static_cast<float>(W) - 0.5f) col = static_cast<float>(W) - 0.5f;
   est.col = to_col32<W>(col);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "core/measure_vanishing_point.h"
 
+#include <cmath>
+
 #include "core/frame_sizes.h"
 #include "core/histogram.h"
 
@@ -27,7 +29,7 @@ int vp_profile(const Frame<W, H>& f, const FrameStats& st, float horizon_row,
   }
   const float h_d = entropy_bits(hd, kN);
   // Row offset predicted by the horizon: p_y = 2 oy - 1/2.
-  int oy_mid = static_cast<int>((horizon_row + 0.5f) * 0.5f + 0.5f);
+  int oy_mid = static_cast<int>(std::lround((horizon_row + 0.5f) * 0.5f));
   int oy0 = oy_mid - kVpRowSlack, oy1 = oy_mid + kVpRowSlack;
   if (oy0 < 0) oy0 = 0;
   if (oy1 > H - DH) oy1 = H - DH;
