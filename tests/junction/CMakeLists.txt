@@ -1,0 +1,2 @@
+add_executable(lrnav_junction_tune junction_tune.cpp)
+target_link_libraries(lrnav_junction_tune PRIVATE lrnav_firmware lrnav_test_paths)
