@@ -1,2 +1,6 @@
-add_executable(lrnav_junction_tune junction_tune.cpp)
-target_link_libraries(lrnav_junction_tune PRIVATE lrnav_firmware lrnav_test_paths)
+# Junction classification: peak finding on synthetic curves, unwrapping, and the targets on
+# the shared render set (skipped when it is absent).
+lrnav_add_gtest(lrnav_junction_tests SOURCES test_junction_classifier.cpp test_omni_unwrap.cpp
+  LIBS lrnav_core)
+lrnav_add_gtest(lrnav_junction_accuracy SOURCES test_junction_accuracy.cpp
+  LIBS lrnav_firmware lrnav_test_paths)
