@@ -4,10 +4,12 @@
 // the central band of the frame above the floor (columns W*3/8 .. W*5/8, rows 0 .. 2H/3),
 // in 16 bins of 4 grey levels (g >= 60 shares the last bin).
 // Why not the grey-level entropy of the whole frame: on the render set a wall with doors at
-// 1 m has as much grey-level entropy as a corridor opening (19 of 45 open directions were
-// missed, docs/accuracy-junction.md); the gradient entropy of the band that looks along the
-// heading is high only when the ceiling lights, wall edges and far end of an opening are in
-// view. Section 6.2 also takes entropy of the gradient magnitude image.
+// 1 m has as much grey-level entropy as a corridor opening, and the whole frame (56 degrees)
+// sees the opening from far off its axis: that measure classifies 3 of the 15 sweeps with the
+// default parameters and at most 8 with any parameters tried (docs/accuracy-junction.md).
+// The gradient entropy of the band that looks along the heading is high only when the ceiling
+// lights, wall edges and far end of an opening are in view. Section 6.2 also takes the entropy
+// of the gradient magnitude image.
 #pragma once
 
 #include "core/frame.h"
