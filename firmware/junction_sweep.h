@@ -2,7 +2,7 @@
 // Loading the inputs of `lrnav junction`: the frames of a 360-degree rotation (one entropy
 // value per frame of the 32x24 pick-decimated frame) and a panoramic strip
 // (column-window entropy, core/strip_entropy.h). Also used by the accuracy tests.
-// The PGM reader here is private to the junction command until drivers/file lands.
+// Images are read with drivers/file (PGM, PPM, JPEG).
 #pragma once
 
 #include <cstdint>
@@ -15,18 +15,8 @@
 
 namespace lrnav::fw {
 
-struct GreyImage {
-  int width = 0;
-  int height = 0;
-  std::vector<uint8_t> px;
-  GreyView view() const { return GreyView{px.data(), width, height, width, 1}; }
-};
-
-// 8-bit binary PGM (P5, maxval <= 255). false with a message naming the file and the problem.
-bool read_pgm(const std::string& path, GreyImage& img, std::string& err);
-
-// Frame files (*.pgm, *.jpg, *.jpeg) of a folder in name order; false when the folder cannot
-// be read or holds none.
+// Frame files (drivers/file/frame_dir.h) of a folder in name order; false when the folder
+// cannot be read or holds none.
 bool list_frames(const std::string& dir, std::vector<std::string>& files, std::string& err);
 
 // opening: core/opening_entropy.h (the default); grey: 256-bin grey-level entropy of the
