@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // lrnav replay DIR: offline perception over an image sequence, one CSV row per frame (issue 2).
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <cstring>
 #include <memory>
 
@@ -19,6 +21,11 @@ int cmd_replay(int argc, char** argv) {
   a.flag("--no-gate", "process every frame (disable the rapid-perception gate)");
   a.option("--csv", "FILE", "write the CSV here instead of stdout");
   a.option("--decimate", "MODE", "pick (default, no smoothing) or area", "pick");
+  a.option("--camera-height", "M", "camera height above the floor (floor homography)", "0.45");
+  a.option("--pitch-deg", "P", "camera pitch, positive looking down (floor homography)", "0");
+  a.option("--floor-calib", "FILE", "floor homography from four 'u v x z' points instead of height/pitch");
+  a.option("--overlay", "DIR", "write each frame enlarged with the three lines and the measures' columns (PPM)");
+  a.option("--overlay-scale", "N", "enlargement of the overlays", "8");
   if (!a.parse(argc, argv)) return a.help_requested() ? 0 : 2;
   if (a.positional().size() != 1) {
     std::fprintf(stderr, "lrnav replay: expected exactly one DIR (see 'lrnav replay --help')\n");
@@ -45,6 +52,24 @@ int cmd_replay(int argc, char** argv) {
     std::fprintf(stderr, "lrnav replay: %s\n", err.c_str());
     return 2;
   }
+  double cam_h = 0, pitch = 0;
+  if (!a.get_double("--camera-height", 0.01, 10.0, cam_h) || !a.get_double("--pitch-deg", -79.0, 79.0, pitch)) return 2;
+  opt.geometry.camera_height_m = static_cast<float>(cam_h);
+  opt.geometry.pitch_deg = static_cast<float>(pitch);
+  // The vanishing point of a pitched camera lies on the horizon row cy - f tan(pitch).
+  opt.geometry.params.horizon_row =
+      11.5f - 16.0f / std::tan(static_cast<float>(hfov) * 0.5f * 3.14159265f / 180.0f) *
+                  std::tan(static_cast<float>(pitch) * 3.14159265f / 180.0f);
+  if (opt.geometry.params.horizon_row < 0.0f || opt.geometry.params.horizon_row > 22.0f) {
+    std::fprintf(stderr, "lrnav replay: --pitch-deg %g puts the horizon outside the frame\n", pitch);
+    return 2;
+  }
+  if (a.has("--floor-calib") && !load_floor_calibration(a.value("--floor-calib"), opt.floor, err)) {
+    std::fprintf(stderr, "lrnav replay: %s\n", err.c_str());
+    return 2;
+  }
+  long scale = 8;
+  if (!a.get_int("--overlay-scale", 8, 64, scale)) return 2;
   std::vector<FrameRecord> recs;
   if (!replay_dir(a.positional()[0], opt, recs, err).ok()) {
     std::fprintf(stderr, "lrnav replay: %s\n", err.c_str());
@@ -59,6 +84,24 @@ int cmd_replay(int argc, char** argv) {
       return 2;
     }
     out = file.get();
+  }
+  if (a.has("--overlay")) {
+    const std::string dir = a.value("--overlay");
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) {
+      std::fprintf(stderr, "lrnav replay: cannot create %s: %s\n", dir.c_str(), ec.message().c_str());
+      return 2;
+    }
+    for (size_t k = 0; k < recs.size(); ++k) {
+      if (!recs[k].read_ok) continue;
+      char name[32];
+      std::snprintf(name, sizeof name, "/frame_%04zu.ppm", k);
+      if (!write_overlay_ppm(dir + name, recs[k].frame, recs[k].out, recs[k].geometry, static_cast<int>(scale), err)) {
+        std::fprintf(stderr, "lrnav replay: %s\n", err.c_str());
+        return 2;
+      }
+    }
   }
   write_replay_header(out);
   for (size_t k = 0; k < recs.size(); ++k) write_replay_row(out, k, recs[k]);

@@ -59,6 +59,13 @@ Status replay_dir(const std::string& dir, const ReplayOptions& opt, std::vector<
     error = "perception: invalid configuration or calibration";
     return s;
   }
+  FloorHomography floor = opt.floor;
+  if (!floor.valid) {
+    GeometryOptions g = opt.geometry;
+    g.hfov_deg = opt.perception.hfov_deg;
+    if (!camera_floor_homography(g, floor, error)) return Errc::invalid_argument;
+  }
+  PerceptionOutput last_columns{};  // columns of the last frame the gate let through
   records.reserve(files.size());
   drv::GreyImage img;
   NavFrame frame;
@@ -82,6 +89,9 @@ Status replay_dir(const std::string& dir, const ReplayOptions& opt, std::vector<
     r.out = perception.process(frame, t_us, static_cast<float>(opt.speed_mps));
     const auto t1 = std::chrono::steady_clock::now();
     r.proc_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+    if (!r.out.gated) last_columns = r.out;
+    r.frame = frame;
+    r.geometry = compute_geometry(frame, last_columns, floor, opt.geometry.params);
     records.push_back(std::move(r));
   }
   return {};
@@ -89,7 +99,8 @@ Status replay_dir(const std::string& dir, const ReplayOptions& opt, std::vector<
 
 void write_replay_header(std::FILE* f) {
   std::fputs("frame,file,valid,gated,heading_deg,heading_raw_deg,col_entropy,col_symmetry,col_phase,col_vp,"
-             "col_lights,distance_m,dist_ttc_m,dist_jeffrey_m,dist_entropy_m,proc_us,entropy,heading_sd_deg\n",
+             "col_lights,distance_m,dist_ttc_m,dist_jeffrey_m,dist_entropy_m,proc_us,entropy,heading_sd_deg,"
+             "vp_x,vp_y,left_a,left_b,right_a,right_b,width_m,lateral_m\n",
              f);
 }
 
@@ -107,6 +118,16 @@ void write_replay_row(std::FILE* f, size_t frame, const FrameRecord& r) {
   cell(f, r.read_ok, r.proc_us, "%.1f");
   cell(f, r.read_ok, o.entropy, "%.4f");
   cell(f, ok && o.heading_valid, o.heading_sigma_deg);
+  // Geometry (issue 3): empty cells where a line or the metric estimate is missing.
+  const CorridorGeometry& g = r.geometry;
+  cell(f, r.read_ok && g.vp_valid, g.vp_x);
+  cell(f, r.read_ok && g.vp_valid, g.vp_y);
+  cell(f, r.read_ok && g.left.valid, g.left.a, "%.4f");
+  cell(f, r.read_ok && g.left.valid, g.left.b);
+  cell(f, r.read_ok && g.right.valid, g.right.a, "%.4f");
+  cell(f, r.read_ok && g.right.valid, g.right.b);
+  cell(f, r.read_ok && g.metric_valid, g.width_m);
+  cell(f, r.read_ok && g.metric_valid, g.lateral_m);
   std::fputc('\n', f);
 }
 

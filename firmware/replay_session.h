@@ -11,6 +11,7 @@
 #include "core/calibration.h"
 #include "core/decimate.h"
 #include "core/perception.h"
+#include "firmware/geometry_stage.h"
 
 namespace lrnav::fw {
 
@@ -21,6 +22,10 @@ struct ReplayOptions {
   double speed_mps = 0.4;
   DecimateMode mode = DecimateMode::pick;
   bool quiet = false;  // do not print bad files on stderr
+  // Three-line corridor model (issue 3). floor: the image-floor homography; when invalid it is
+  // built from geometry.camera_height_m, pitch_deg and the perception's hfov.
+  GeometryOptions geometry{};
+  FloorHomography floor{};
 };
 
 struct FrameRecord {
@@ -28,6 +33,8 @@ struct FrameRecord {
   bool read_ok = false;    // the file was read and decoded
   PerceptionOutput out{};
   double proc_us = 0.0;    // time spent in Perception::process
+  NavFrame frame{};        // the decimated frame (for overlays)
+  CorridorGeometry geometry{};  // on a gated frame, from the last processed frame's columns
 };
 
 using NavPerception = Perception<NavFrame::kWidth, NavFrame::kHeight>;
