@@ -36,7 +36,7 @@ struct SetScore {
 
 const char* kQuantities[] = {"col_entropy", "col_symmetry", "col_phase", "col_vp", "col_lights",
                              "heading_raw", "heading",      "dist_ttc",  "dist_jeffrey", "dist_entropy",
-                             "distance"};
+                             "distance",    "lateral",      "width"};
 
 std::string group_of(const std::string& name, const SetMeta& m) {
   if (name.rfind("hard_", 0) == 0) return "hard";
@@ -84,6 +84,20 @@ void score(const std::vector<FrameRecord>& recs, const TruthTable& t, SetScore& 
       ++e.frames;
       if (ok && o.distance_valid) e.add_rel(o.distance_m, dist);
     }
+    // Three-line model (issue 3): lateral position (m, positive right) and corridor width.
+    const int clat = t.column("lateral_m"), cwid = t.column("width_m");
+    const double lat = t.at(r, clat), wid = t.at(r, cwid);
+    const CorridorGeometry& g = rec.geometry;
+    if (clat >= 0 && std::isfinite(lat)) {
+      ErrorStats& e = s.q["lateral"];
+      ++e.frames;
+      if (rec.read_ok && g.metric_valid) e.add(g.lateral_m, lat);
+    }
+    if (cwid >= 0 && std::isfinite(wid) && wid > 0) {
+      ErrorStats& e = s.q["width"];
+      ++e.frames;
+      if (rec.read_ok && g.metric_valid) e.add_rel(g.width_m, wid);
+    }
     if (rec.read_ok && !o.gated) {
       s.proc_us_sum += rec.proc_us;
       ++s.proc_n;
@@ -96,7 +110,7 @@ void print_set(std::FILE* f, const SetScore& s) {
     auto it = s.q.find(qn);
     if (it == s.q.end() || it->second.frames == 0) continue;
     const ErrorStats& e = it->second;
-    const bool dist = std::strncmp(qn, "dist", 4) == 0;
+    const bool dist = std::strncmp(qn, "dist", 4) == 0 || std::strcmp(qn, "width") == 0;
     const char* g = s.group.c_str();
     const char* n = s.name.c_str();
     std::fprintf(f, "%s,%s,%s,n,%zu\n", n, g, qn, e.abs_err.size());
@@ -105,6 +119,9 @@ void print_set(std::FILE* f, const SetScore& s) {
     if (e.abs_err.empty()) continue;
     std::fprintf(f, "%s,%s,%s,mae,%.3f\n", n, g, qn, e.mae());
     std::fprintf(f, "%s,%s,%s,p95,%.3f\n", n, g, qn, e.p95());
+    if (std::strcmp(qn, "lateral") == 0) {
+      std::fprintf(f, "%s,%s,%s,median,%.4f\n", n, g, qn, percentile(e.abs_err, 0.5));
+    }
     if (dist) {
       std::fprintf(f, "%s,%s,%s,median_rel,%.4f\n", n, g, qn, e.median_rel());
     } else if (e.sign_n > 0) {
@@ -133,6 +150,11 @@ bool check_targets(const std::map<std::string, SetScore>& all) {
     if (auto h = q.find("distance"); h != q.end())
       need(h->second.median_rel() <= 0.20, "drive filtered distance median rel. error <= 0.20 (1.5-10 m)",
            h->second.median_rel());
+    if (auto h = q.find("lateral"); h != q.end())
+      need(percentile(h->second.abs_err, 0.5) <= 0.15, "drive lateral position median error <= 0.15 m",
+           percentile(h->second.abs_err, 0.5));
+    if (auto h = q.find("width"); h != q.end())
+      need(h->second.median_rel() <= 0.10, "drive corridor width median rel. error <= 0.10", h->second.median_rel());
   }
   if (auto o = all.find("orientation"); o != all.end()) {
     const auto& q = o->second.q;
@@ -153,7 +175,7 @@ int cmd_eval(int argc, char** argv) {
   a.option("--csv", "FILE", "write the scores here instead of stdout");
   a.option("--frames", "FILE", "also write every set's replay CSV rows, with the set name and truth");
   a.flag("--per-set-only", "omit the pooled ALL rows");
-  a.flag("--check", "exit 1 when a pooled figure misses issue 2's accuracy targets");
+  a.flag("--check", "exit 1 when a pooled figure misses issue 2's or issue 3's accuracy targets");
   if (!a.parse(argc, argv)) return a.help_requested() ? 0 : 2;
   if (a.positional().empty()) {
     std::fprintf(stderr, "lrnav eval: expected at least one DIR (see 'lrnav eval --help')\n");
