@@ -6,6 +6,8 @@
 #include <random>
 #include <vector>
 
+#include "core/corridor_geometry.h"
+#include "core/floor_homography.h"
 #include "core/junction_classifier.h"
 #include "core/omni_unwrap.h"
 #include "core/opening_entropy.h"
@@ -76,5 +78,51 @@ void BM_OmniUnwrap360x60(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_OmniUnwrap360x60)->Arg(0)->Arg(1);
+
+}  // namespace
+
+namespace {
+
+// A 32x24 corridor like the unit test's: walls at -1.5 m and +0.5 m, dark baseboard, floor.
+lrnav::Frame32 bench_corridor() {
+  lrnav::Frame32 f;
+  for (int y = 0; y < 24; ++y) {
+    for (int x = 0; x < 32; ++x) {
+      const float a = static_cast<float>(x) < 15.5f ? -0.3f : 0.9f;
+      const float b = 11.5f + a * (static_cast<float>(x) - 15.5f);
+      const float yy = static_cast<float>(y);
+      f.at(x, y) = static_cast<uint8_t>(yy > b ? 100 + (x * 7 + y * 13) % 9 : (yy > b - 1.0f ? 40 : 150 + (x * 5) % 7));
+    }
+  }
+  return f;
+}
+
+void BM_CorridorGeometry32x24(benchmark::State& st) {
+  const lrnav::Frame32 f = bench_corridor();
+  lrnav::FloorHomography h;
+  lrnav::floor_homography_from_camera(0.45f, 0.0f, 56.0f, 32, 24, h);
+  lrnav::GeometryColumns c;
+  c.lights = lrnav::ColumnEstimate{15.5f, 1.0f, true};
+  c.entropy = lrnav::ColumnEstimate{14.0f, 1.0f, true};
+  c.symmetry = lrnav::ColumnEstimate{16.5f, 1.0f, true};
+  const lrnav::GeometryParams p;
+  lrnav::CorridorGeometry g;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(lrnav::corridor_geometry(f, c, h, p, g));
+    benchmark::DoNotOptimize(g);
+  }
+}
+BENCHMARK(BM_CorridorGeometry32x24);
+
+void BM_FloorHomographyFromPoints(benchmark::State& st) {
+  const std::array<lrnav::ImagePoint, 4> img{{{10.2f, 20.1f}, {21.7f, 19.6f}, {22.9f, 16.3f}, {9.4f, 16.8f}}};
+  const std::array<lrnav::FloorPoint, 4> flo{{{-0.3f, 1.2f}, {0.3f, 1.2f}, {0.3f, 1.8f}, {-0.3f, 1.8f}}};
+  lrnav::FloorHomography h;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(lrnav::floor_homography_from_points(img, flo, h));
+    benchmark::DoNotOptimize(h);
+  }
+}
+BENCHMARK(BM_FloorHomographyFromPoints);
 
 }  // namespace
