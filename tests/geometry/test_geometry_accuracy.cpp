@@ -57,6 +57,9 @@ TEST(GeometryAccuracy, DriveSetsLateralAndWidth) {
     ro.speed_mps = meta.speed_mps;
     ro.quiet = true;
     ro.perception.gate_enabled = false;
+    // The boundary search is tuned on pick-decimated frames (a 1-px baseboard survives);
+    // with area decimation (the replay's default) the figures are 0.142 m and 9.0%.
+    ro.mode = DecimateMode::pick;
     std::vector<fw::FrameRecord> recs;
     ASSERT_TRUE(fw::replay_dir(dir, ro, recs, err).ok()) << err;
     std::vector<std::string> files;
@@ -68,9 +71,8 @@ TEST(GeometryAccuracy, DriveSetsLateralAndWidth) {
     ASSERT_GE(c_wid, 0);
     std::vector<double> lat, wid;
     for (size_t k = 0; k < files.size(); ++k) {
-      NavFrame f;
-      ASSERT_TRUE(drv::load_frame(files[k], DecimateMode::pick, f, err).ok()) << err;
-      const CorridorGeometry g = fw::compute_geometry(f, recs[k].out, floor, go.params);
+      const NavFrame& f = recs[k].frame;
+      const CorridorGeometry& g = recs[k].geometry;
       if (const char* od = std::getenv("LRNAV_GEOMETRY_OVERLAY_DIR"); od != nullptr && k % 40 == 0) {
         char name[64];
         std::snprintf(name, sizeof name, "/%s_%04zu.ppm", n.c_str(), k);
