@@ -1,0 +1,572 @@
+// SPDX-License-Identifier: MIT
+#include "core/explorer.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace lrnav::explore {
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+constexpr float kDeg = static_cast<float>(kPi / 180.0);
+
+float clampf(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
+bool in(float v, float lo, float hi) { return std::isfinite(v) && v >= lo && v <= hi; }
+}  // namespace
+
+double wrap_pi(double a) {
+  if (!std::isfinite(a)) return 0.0;
+  a = std::fmod(a + kPi, 2.0 * kPi);
+  if (a < 0.0) a += 2.0 * kPi;
+  return a - kPi;
+}
+
+const char* state_name(State s) {
+  switch (s) {
+    case State::startup: return "startup";
+    case State::follow: return "follow";
+    case State::stop_at_end: return "stop_at_end";
+    case State::probe_first: return "probe_first";
+    case State::probe_second: return "probe_second";
+    case State::scan: return "scan";
+    case State::turn: return "turn";
+    case State::turn_around: return "turn_around";
+    case State::recover: return "recover";
+    case State::back_off: return "back_off";
+  }
+  return "unknown";
+}
+
+const char* reason_name(Reason r) {
+  switch (r) {
+    case Reason::none: return "none";
+    case Reason::perception_ready: return "perception_ready";
+    case Reason::startup_timeout: return "startup_timeout";
+    case Reason::started_at_end: return "started_at_end";
+    case Reason::end_detected: return "end_detected";
+    case Reason::stopped: return "stopped";
+    case Reason::first_side_open: return "first_side_open";
+    case Reason::first_side_closed: return "first_side_closed";
+    case Reason::second_side_open: return "second_side_open";
+    case Reason::dead_end: return "dead_end";
+    case Reason::scan_classified: return "scan_classified";
+    case Reason::scan_best_entropy: return "scan_best_entropy";
+    case Reason::turn_done: return "turn_done";
+    case Reason::turn_timeout: return "turn_timeout";
+    case Reason::facing_wall: return "facing_wall";
+    case Reason::too_close_to_wall: return "too_close_to_wall";
+    case Reason::perception_invalid: return "perception_invalid";
+    case Reason::stalled: return "stalled";
+    case Reason::recovered_stop: return "recovered_stop";
+    case Reason::backed_off: return "backed_off";
+  }
+  return "unknown";
+}
+
+Status validate(const ExplorerConfig& c, const char** why) {
+  const char* w = nullptr;
+  if (!in(c.max_speed_mps, 0.01f, 2.0f)) w = "max_speed_mps must be 0.01..2";
+  else if (!in(c.max_turn_dps, 1.0f, 300.0f)) w = "max_turn_dps must be 1..300";
+  else if (!in(c.accel_mps2, 0.01f, 10.0f)) w = "accel_mps2 must be 0.01..10";
+  else if (!in(c.turn_accel_dps2, 1.0f, 2000.0f)) w = "turn_accel_dps2 must be 1..2000";
+  else if (!in(c.heading_gain, 0.0f, 20.0f)) w = "heading_gain must be 0..20";
+  else if (!in(c.lateral_gain, 0.0f, 10.0f)) w = "lateral_gain must be 0..10";
+  else if (!in(c.max_lateral_heading_deg, 0.0f, 45.0f)) w = "max_lateral_heading_deg must be 0..45";
+  else if (!in(c.stop_distance_m, 0.3f, 10.0f)) w = "stop_distance_m must be 0.3..10";
+  else if (!in(c.slow_zone_m, 0.0f, 20.0f)) w = "slow_zone_m must be 0..20";
+  else if (!in(c.min_speed_frac, 0.0f, 1.0f)) w = "min_speed_frac must be 0..1";
+  else if (!in(c.align_heading_deg, 1.0f, 90.0f)) w = "align_heading_deg must be 1..90";
+  else if (c.end_confirm_frames < 1 || c.end_confirm_frames > 100) w = "end_confirm_frames must be 1..100";
+  else if (!in(c.follow_settle_s, 0.0f, 10.0f)) w = "follow_settle_s must be 0..10";
+  else if (!in(c.too_close_m, 0.0f, c.stop_distance_m)) w = "too_close_m must be 0..stop_distance_m";
+  else if (!in(c.side_clearance_m, 0.0f, 2.0f)) w = "side_clearance_m must be 0..2";
+  else if (!in(c.robot_half_width_m, 0.05f, 1.0f)) w = "robot_half_width_m must be 0.05..1";
+  else if (!in(c.invalid_stop_s, 0.0f, 10.0f)) w = "invalid_stop_s must be 0..10";
+  else if (!in(c.invalid_recover_s, c.invalid_stop_s, 60.0f)) w = "invalid_recover_s must be invalid_stop_s..60";
+  else if (!in(c.stopped_speed_mps, 0.001f, 0.5f)) w = "stopped_speed_mps must be 0.001..0.5";
+  else if (!in(c.stop_timeout_s, 0.1f, 30.0f)) w = "stop_timeout_s must be 0.1..30";
+  else if (!in(c.probe_sample_s, 0.0f, 10.0f)) w = "probe_sample_s must be 0..10";
+  else if (!in(c.open_fraction, 0.0f, 1.0f)) w = "open_fraction must be 0..1";
+  else if (!in(c.open_min_gain_bits, 0.0f, 8.0f)) w = "open_min_gain_bits must be 0..8";
+  else if (!in(c.turn_tolerance_deg, 0.1f, 30.0f)) w = "turn_tolerance_deg must be 0.1..30";
+  else if (!in(c.turn_gain, 0.1f, 20.0f)) w = "turn_gain must be 0.1..20";
+  else if (!in(c.min_turn_dps, 0.0f, c.max_turn_dps)) w = "min_turn_dps must be 0..max_turn_dps";
+  else if (!in(c.turn_timeout_s, 0.5f, 120.0f)) w = "turn_timeout_s must be 0.5..120";
+  else if (!in(c.scan_turn_dps, 1.0f, c.max_turn_dps)) w = "scan_turn_dps must be 1..max_turn_dps";
+  else if (!in(c.scan_step_deg, 1.0f, 30.0f)) w = "scan_step_deg must be 1..30";
+  else if (!in(c.scan_timeout_s, 1.0f, 600.0f)) w = "scan_timeout_s must be 1..600";
+  else if (!in(c.stall_speed_mps, 0.0f, 0.5f)) w = "stall_speed_mps must be 0..0.5";
+  else if (!in(c.stall_time_s, 0.1f, 30.0f)) w = "stall_time_s must be 0.1..30";
+  else if (!in(c.back_off_m, 0.0f, 2.0f)) w = "back_off_m must be 0..2";
+  else if (!in(c.back_off_speed_mps, 0.01f, c.max_speed_mps)) w = "back_off_speed_mps must be 0.01..max_speed_mps";
+  else if (!in(c.back_off_timeout_s, 0.1f, 60.0f)) w = "back_off_timeout_s must be 0.1..60";
+  else if (!in(c.startup_timeout_s, 0.1f, 600.0f)) w = "startup_timeout_s must be 0.1..600";
+  else if (c.startup_valid_frames < 1 || c.startup_valid_frames > 1000) w = "startup_valid_frames must be 1..1000";
+  if (why != nullptr) *why = w != nullptr ? w : "";
+  return w != nullptr ? Status(Errc::invalid_argument) : Status();
+}
+
+Status Explorer::init(const ExplorerConfig& cfg) {
+  if (Status s = validate(cfg, nullptr); !s) return s;
+  cfg_ = cfg;
+  next_left_first_ = cfg.probe_left_first;
+  reset(0);
+  return {};
+}
+
+void Explorer::reset(int64_t t_us) {
+  state_ = State::startup;
+  last_reason_ = Reason::none;
+  state_t0_us_ = t_us;
+  last_t_us_ = -1;
+  cmd_ = {};
+  stats_ = {};
+  stats_.state_entries[static_cast<int>(State::startup)] = 1;
+  end_frames_ = 0;
+  valid_frames_ = 0;
+  last_valid_us_ = t_us;
+  stall_since_us_ = -1;
+  has_corridor_h_ = false;
+  h_corridor_ = h_wall_ = 0.0f;
+  from_stall_ = false;
+  next_left_first_ = cfg_.probe_left_first;
+  ring_head_ = ring_count_ = 0;
+  scan_n_ = 0;
+}
+
+float Explorer::scan_entropy(int i) const {
+  if (i < 0 || i >= scan_n_) return 0.0f;
+  return scan_mean_[static_cast<size_t>(i)];
+}
+
+bool Explorer::pop_transition(Transition& out) {
+  if (ring_count_ == 0) return false;
+  out = ring_[static_cast<size_t>(ring_head_)];
+  ring_head_ = (ring_head_ + 1) % kTransitionRing;
+  --ring_count_;
+  return true;
+}
+
+void Explorer::enter(State s, Reason r, int64_t t_us) {
+  Transition tr{t_us, state_, s, r};
+  if (ring_count_ == kTransitionRing) {  // full: drop the oldest
+    ring_head_ = (ring_head_ + 1) % kTransitionRing;
+    --ring_count_;
+    ++stats_.dropped_transitions;
+  }
+  ring_[static_cast<size_t>((ring_head_ + ring_count_) % kTransitionRing)] = tr;
+  ++ring_count_;
+  ++stats_.transitions;
+  ++stats_.state_entries[static_cast<int>(s)];
+  state_ = s;
+  last_reason_ = r;
+  state_t0_us_ = t_us;
+  end_frames_ = 0;
+  stall_since_us_ = -1;
+  if (s == State::follow) {
+    last_valid_us_ = t_us;      // the invalid-perception timer restarts in a new corridor
+    corridor_fresh_ = true;     // the next settled sample restarts the corridor entropy
+  }
+  if (s == State::recover) ++stats_.recoveries;
+}
+
+float Explorer::elapsed_s(int64_t t_us) const {
+  return static_cast<float>(static_cast<double>(t_us - state_t0_us_) * 1e-6);
+}
+
+void Explorer::start_turn(State s, double delta_ccw_rad, Reason r, int64_t t_us) {
+  turn_goal_ = delta_ccw_rad;
+  turned_ = 0.0;
+  sampling_ = false;
+  enter(s, r, t_us);
+}
+
+void Explorer::start_scan(Reason r, int64_t t_us) {
+  scan_n_ = static_cast<int>(std::ceil(360.0f / cfg_.scan_step_deg - 1e-3f));
+  if (scan_n_ > kScanBins) scan_n_ = kScanBins;
+  for (int i = 0; i < scan_n_; ++i) {
+    scan_sum_[static_cast<size_t>(i)] = 0.0f;
+    scan_cnt_[static_cast<size_t>(i)] = 0;
+    scan_mean_[static_cast<size_t>(i)] = 0.0f;
+  }
+  turned_ = 0.0;
+  ++stats_.scans;
+  enter(State::scan, r, t_us);
+}
+
+// Velocity to rotate the remaining angle (CCW radians).
+Command Explorer::rotate(double remaining, float max_dps) const {
+  const float max_w = max_dps * kDeg;
+  float w = clampf(cfg_.turn_gain * static_cast<float>(remaining), -max_w, max_w);
+  const float min_w = cfg_.min_turn_dps * kDeg;
+  if (std::fabs(w) < min_w) w = remaining >= 0.0 ? min_w : -min_w;
+  return {0.0f, w};
+}
+
+float Explorer::side_threshold() const {
+  if (has_corridor_h_ && h_corridor_ - h_wall_ >= cfg_.open_min_gain_bits)
+    return h_wall_ + cfg_.open_fraction * (h_corridor_ - h_wall_);
+  return h_wall_ + cfg_.open_min_gain_bits;
+}
+
+bool Explorer::side_open(float h) const {
+  return h >= side_threshold() && h - h_wall_ >= cfg_.open_min_gain_bits;
+}
+
+Command Explorer::limit(Command c, float dt) {
+  const float vmax = cfg_.max_speed_mps;
+  const float wmax = cfg_.max_turn_dps * kDeg;
+  c.v_mps = clampf(std::isfinite(c.v_mps) ? c.v_mps : 0.0f, -vmax, vmax);
+  c.w_radps = clampf(std::isfinite(c.w_radps) ? c.w_radps : 0.0f, -wmax, wmax);
+  if (dt > 0.0f) {
+    // Braking is allowed twice the acceleration.
+    const bool braking_v = std::fabs(c.v_mps) < std::fabs(cmd_.v_mps);
+    const float dv = cfg_.accel_mps2 * dt * (braking_v ? 2.0f : 1.0f);
+    c.v_mps = clampf(c.v_mps, cmd_.v_mps - dv, cmd_.v_mps + dv);
+    const bool braking_w = std::fabs(c.w_radps) < std::fabs(cmd_.w_radps);
+    const float dw = cfg_.turn_accel_dps2 * kDeg * dt * (braking_w ? 2.0f : 1.0f);
+    c.w_radps = clampf(c.w_radps, cmd_.w_radps - dw, cmd_.w_radps + dw);
+  }
+  return c;
+}
+
+Command Explorer::follow(const Input& in) {
+  const Percept& p = in.percept;
+  const int64_t t = in.t_us;
+  const bool settling = elapsed_s(t) < cfg_.follow_settle_s;
+  const bool usable = p.valid && p.heading_valid;
+  if (!usable) {
+    const float inv = static_cast<float>(static_cast<double>(t - last_valid_us_) * 1e-6);
+    if (inv > cfg_.invalid_recover_s) {
+      enter(State::recover, Reason::perception_invalid, t);
+      return {};
+    }
+    if (inv > cfg_.invalid_stop_s) return {};
+    return {cmd_.v_mps, 0.0f};  // coast on the last speed for a moment
+  }
+  // Entropy facing down this corridor: the reference for "open" at its end.
+  if (!settling && std::fabs(p.heading_deg) < 10.0f) {
+    if (corridor_fresh_) {
+      h_corridor_ = p.entropy;
+      corridor_fresh_ = false;
+      has_corridor_h_ = true;
+    } else if (p.entropy > h_corridor_) {
+      h_corridor_ = p.entropy;
+    }
+  }
+  if (!settling) {
+    if (p.distance_valid && p.distance_m <= cfg_.stop_distance_m) ++end_frames_;
+    else end_frames_ = 0;
+    if (end_frames_ >= cfg_.end_confirm_frames) {
+      if (p.distance_m < cfg_.too_close_m) {
+        enter(State::recover, Reason::facing_wall, t);
+      } else {
+        ++stats_.ends;
+        enter(State::stop_at_end, Reason::end_detected, t);
+      }
+      return {};
+    }
+    if (p.lateral_valid && p.width_m > 0.0f) {
+      const float clearance = 0.5f * p.width_m - std::fabs(p.lateral_m) - cfg_.robot_half_width_m;
+      if (clearance < cfg_.side_clearance_m) {
+        enter(State::recover, Reason::too_close_to_wall, t);
+        return {};
+      }
+    }
+  }
+  float target_deg = 0.0f;
+  if (p.lateral_valid)
+    target_deg = -clampf(cfg_.lateral_gain * p.lateral_m / kDeg, -cfg_.max_lateral_heading_deg,
+                         cfg_.max_lateral_heading_deg);
+  const float err_deg = p.heading_deg - target_deg;
+  Command c;
+  c.w_radps = cfg_.heading_gain * err_deg * kDeg;  // turned right -> turn left (CCW)
+  float frac = 1.0f;
+  if (p.distance_valid && cfg_.slow_zone_m > 0.0f)
+    frac = clampf((p.distance_m - cfg_.stop_distance_m) / cfg_.slow_zone_m, cfg_.min_speed_frac, 1.0f);
+  if (settling) frac = std::fmin(frac, 0.5f);
+  const float align = 1.0f - std::fabs(err_deg) / cfg_.align_heading_deg;
+  c.v_mps = cfg_.max_speed_mps * frac * clampf(align, 0.0f, 1.0f);
+  return c;
+}
+
+void Explorer::finish_probe_side(const Input& in) {
+  const float h = sample_n_ > 0 ? sample_sum_ / static_cast<float>(sample_n_) : in.percept.entropy;
+  const double side = left_first_ ? 1.0 : -1.0;  // CCW sign of the first side
+  if (state_ == State::probe_first) {
+    h_first_ = h;
+    if (side_open(h)) {
+      ++stats_.turns;
+      enter(State::follow, Reason::first_side_open, in.t_us);
+    } else {
+      start_turn(State::probe_second, -side * kPi, Reason::first_side_closed, in.t_us);
+    }
+    return;
+  }
+  h_second_ = h;
+  if (side_open(h)) {
+    ++stats_.turns;
+    enter(State::follow, Reason::second_side_open, in.t_us);
+  } else {
+    ++stats_.dead_ends;
+    start_turn(State::turn_around, -side * kPi / 2.0, Reason::dead_end, in.t_us);
+  }
+}
+
+void Explorer::finish_scan(const Input& in) {
+  const int n = scan_n_;
+  // Mean per bin; a bin no frame fell in takes the previous one (the first takes the last).
+  int last_filled = -1;
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<size_t>(i);
+    if (scan_cnt_[k] > 0) {
+      scan_mean_[k] = scan_sum_[k] / static_cast<float>(scan_cnt_[k]);
+      last_filled = i;
+    }
+  }
+  if (last_filled < 0) {  // no valid frame in the whole turn
+    enter(State::recover, Reason::perception_invalid, in.t_us);
+    return;
+  }
+  float prev = scan_mean_[static_cast<size_t>(last_filled)];
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<size_t>(i);
+    if (scan_cnt_[k] > 0) prev = scan_mean_[k];
+    else scan_mean_[k] = prev;
+  }
+  const float step = cfg_.scan_step_deg;
+  auto bin_of = [&](float cw_deg) {
+    int b = static_cast<int>(std::lround(cw_deg / step));
+    b %= n;
+    if (b < 0) b += n;
+    return b;
+  };
+  // Mean entropy over +-half_deg around a clockwise angle.
+  auto around = [&](float cw_deg, float half_deg) {
+    const int r = static_cast<int>(half_deg / step);
+    float s = 0.0f;
+    for (int d = -r; d <= r; ++d) s += scan_mean_[static_cast<size_t>(bin_of(cw_deg + static_cast<float>(d) * step))];
+    return s / static_cast<float>(2 * r + 1);
+  };
+  auto turn_to_cw = [&](float cw_deg, Reason r) {
+    const double delta = wrap_pi(-static_cast<double>(cw_deg) * static_cast<double>(kDeg));
+    start_turn(State::turn, delta, r, in.t_us);
+  };
+
+  if (scan_for_junction_) {
+    // At the end of a corridor: 0 = the end wall, 90 = right, 180 = where we came from,
+    // 270 = left (clockwise from the stop heading).
+    h_wall_ = around(0.0f, 10.0f);
+    const bool left_pref = next_left_first_;
+    next_left_first_ = !next_left_first_;
+    const float first = left_pref ? 270.0f : 90.0f;
+    const float second = left_pref ? 90.0f : 270.0f;
+    if (cfg_.classify != nullptr) {
+      std::array<float, 4> open{};
+      int n_open = 0;
+      if (cfg_.classify(cfg_.classify_ctx, scan_mean_.data(), n, step, open, n_open) && n_open >= 0 &&
+          n_open <= 4) {
+        // The open direction closest to the preferred side, excluding the way back.
+        int best = -1;
+        float best_d = 1e9f;
+        for (int i = 0; i < n_open; ++i) {
+          const float a = std::fmod(std::fmod(open[static_cast<size_t>(i)], 360.0f) + 360.0f, 360.0f);
+          if (std::fabs(a - 180.0f) < 45.0f) continue;
+          float d = std::fabs(a - first);
+          if (d > 180.0f) d = 360.0f - d;
+          if (d < best_d) { best_d = d; best = i; }
+        }
+        if (best >= 0) {
+          ++stats_.turns;
+          turn_to_cw(open[static_cast<size_t>(best)], Reason::scan_classified);
+        } else {
+          ++stats_.dead_ends;
+          start_turn(State::turn_around, kPi, Reason::dead_end, in.t_us);
+        }
+        return;
+      }
+    }
+    const float h1 = around(first, 10.0f), h2 = around(second, 10.0f);
+    if (side_open(h1) || side_open(h2)) {
+      ++stats_.turns;
+      turn_to_cw(side_open(h1) ? first : second, Reason::scan_best_entropy);
+    } else {
+      ++stats_.dead_ends;
+      start_turn(State::turn_around, kPi, Reason::dead_end, in.t_us);
+    }
+    return;
+  }
+  // Recovery: head for the highest (smoothed) entropy.
+  int best = 0;
+  float best_h = -1.0f;
+  for (int i = 0; i < n; ++i) {
+    const float h = around(static_cast<float>(i) * step, 2.0f * step);
+    if (h > best_h) { best_h = h; best = i; }
+  }
+  turn_to_cw(static_cast<float>(best) * step, Reason::scan_best_entropy);
+}
+
+Command Explorer::step(const Input& in) {
+  const int64_t t = in.t_us;
+  float dt = last_t_us_ < 0 ? 0.0f : static_cast<float>(static_cast<double>(t - last_t_us_) * 1e-6);
+  dt = clampf(dt, 0.0f, 0.5f);
+  last_t_us_ = t;
+  const double dtheta = have_theta_ ? wrap_pi(in.odom.theta_rad - theta_) : 0.0;
+  theta_ = in.odom.theta_rad;
+  have_theta_ = true;
+  turned_ += dtheta;  // CCW radians since the current turn or scan began
+  const Percept& p = in.percept;
+  if (p.valid && p.heading_valid) last_valid_us_ = t;
+
+  Command c{};
+  switch (state_) {
+    case State::startup: {
+      valid_frames_ = (p.valid && p.heading_valid) ? valid_frames_ + 1 : 0;
+      if (valid_frames_ >= cfg_.startup_valid_frames) {
+        if (p.distance_valid && p.distance_m < cfg_.too_close_m) {
+          enter(State::recover, Reason::facing_wall, t);
+        } else if (p.distance_valid && p.distance_m <= cfg_.stop_distance_m) {
+          ++stats_.ends;
+          enter(State::stop_at_end, Reason::started_at_end, t);
+        } else {
+          enter(State::follow, Reason::perception_ready, t);
+        }
+      } else if (elapsed_s(t) > cfg_.startup_timeout_s) {
+        enter(State::recover, Reason::startup_timeout, t);
+      }
+      break;
+    }
+    case State::follow:
+      c = follow(in);
+      break;
+    case State::stop_at_end: {
+      if (p.valid) { sample_sum_ += p.entropy; ++sample_n_; }
+      const float e = elapsed_s(t);
+      const bool still = std::fabs(in.odom.v_mps) < cfg_.stopped_speed_mps &&
+                         std::fabs(in.odom.w_radps) < 3.0f * kDeg && std::fabs(cmd_.v_mps) < 1e-3f;
+      if ((still && e >= 0.3f) || e > cfg_.stop_timeout_s) {
+        if (sample_n_ > 0) h_wall_ = sample_sum_ / static_cast<float>(sample_n_);
+        else h_wall_ = p.entropy;
+        if (cfg_.scan_at_junction) {
+          scan_for_junction_ = true;
+          start_scan(Reason::stopped, t);
+        } else {
+          left_first_ = next_left_first_;
+          next_left_first_ = !next_left_first_;
+          start_turn(State::probe_first, left_first_ ? kPi / 2.0 : -kPi / 2.0, Reason::stopped, t);
+        }
+      }
+      break;
+    }
+    case State::probe_first:
+    case State::probe_second: {
+      if (!sampling_) {
+        const double rem = turn_goal_ - turned_;
+        if (std::fabs(rem) < static_cast<double>(cfg_.turn_tolerance_deg * kDeg) &&
+            std::fabs(in.odom.w_radps) < 5.0f * kDeg) {
+          sampling_ = true;
+          sample_t0_us_ = t;
+          sample_sum_ = 0.0f;
+          sample_n_ = 0;
+        } else if (elapsed_s(t) > cfg_.turn_timeout_s) {
+          enter(State::recover, Reason::turn_timeout, t);
+        } else {
+          c = rotate(rem, cfg_.max_turn_dps);
+        }
+      }
+      if (sampling_) {
+        if (p.valid) { sample_sum_ += p.entropy; ++sample_n_; }
+        if (static_cast<float>(static_cast<double>(t - sample_t0_us_) * 1e-6) >= cfg_.probe_sample_s)
+          finish_probe_side(in);
+      }
+      break;
+    }
+    case State::scan: {
+      const double cw = -turned_;
+      if (p.valid && cw >= 0.0) {
+        const int b = static_cast<int>(cw / static_cast<double>(cfg_.scan_step_deg * kDeg));
+        if (b >= 0 && b < scan_n_) {
+          scan_sum_[static_cast<size_t>(b)] += p.entropy;
+          ++scan_cnt_[static_cast<size_t>(b)];
+        }
+      }
+      if (cw >= 2.0 * kPi) {
+        finish_scan(in);
+      } else if (elapsed_s(t) > cfg_.scan_timeout_s) {
+        enter(State::recover, Reason::turn_timeout, t);
+      } else {
+        c = {0.0f, -cfg_.scan_turn_dps * kDeg};
+      }
+      break;
+    }
+    case State::turn:
+    case State::turn_around: {
+      const double rem = turn_goal_ - turned_;
+      if (std::fabs(rem) < static_cast<double>(cfg_.turn_tolerance_deg * kDeg)) {
+        enter(State::follow, Reason::turn_done, t);
+      } else if (elapsed_s(t) > cfg_.turn_timeout_s) {
+        enter(State::recover, Reason::turn_timeout, t);
+      } else {
+        c = rotate(rem, cfg_.max_turn_dps);
+      }
+      break;
+    }
+    case State::recover: {
+      const float e = elapsed_s(t);
+      const bool still = std::fabs(in.odom.v_mps) < cfg_.stopped_speed_mps &&
+                         std::fabs(in.odom.w_radps) < 3.0f * kDeg && std::fabs(cmd_.v_mps) < 1e-3f &&
+                         std::fabs(cmd_.w_radps) < 1e-3f;
+      if ((still && e >= 0.3f) || e > cfg_.stop_timeout_s) {
+        if (from_stall_ && cfg_.back_off_m > 0.0f) {
+          back_x_ = in.odom.x_m;
+          back_y_ = in.odom.y_m;
+          enter(State::back_off, Reason::stalled, t);
+        } else {
+          scan_for_junction_ = false;
+          start_scan(Reason::recovered_stop, t);
+        }
+        from_stall_ = false;
+      }
+      break;
+    }
+    case State::back_off: {
+      const double dx = in.odom.x_m - back_x_, dy = in.odom.y_m - back_y_;
+      if (std::sqrt(dx * dx + dy * dy) >= static_cast<double>(cfg_.back_off_m) ||
+          elapsed_s(t) > cfg_.back_off_timeout_s) {
+        scan_for_junction_ = false;
+        start_scan(Reason::backed_off, t);
+      } else {
+        c = {-cfg_.back_off_speed_mps, 0.0f};
+      }
+      break;
+    }
+  }
+
+  // Stall: commanded forward motion the base does not make, or the base reports a stall.
+  const bool moving_state = state_ == State::follow || state_ == State::turn ||
+                            state_ == State::turn_around || state_ == State::probe_first ||
+                            state_ == State::probe_second || state_ == State::scan;
+  if (moving_state && !in.motion_inhibited) {
+    const bool no_motion = cmd_.v_mps >= 0.1f && std::fabs(in.odom.v_mps) < cfg_.stall_speed_mps;
+    if (in.base_stalled || no_motion) {
+      if (stall_since_us_ < 0) stall_since_us_ = t;
+      if (in.base_stalled ||
+          static_cast<float>(static_cast<double>(t - stall_since_us_) * 1e-6) >= cfg_.stall_time_s) {
+        from_stall_ = true;
+        enter(State::recover, Reason::stalled, t);
+        c = {};
+      }
+    } else {
+      stall_since_us_ = -1;
+    }
+  }
+  if (state_ == State::stop_at_end && last_reason_ != Reason::none && state_t0_us_ == t) {
+    sample_sum_ = 0.0f;  // entering the stop: start sampling the end wall
+    sample_n_ = 0;
+  }
+  if (state_ == State::recover || state_ == State::stop_at_end || state_ == State::startup) c = {};
+  cmd_ = limit(c, dt);
+  return cmd_;
+}
+
+}  // namespace lrnav::explore

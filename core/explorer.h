@@ -1,0 +1,269 @@
+// SPDX-License-Identifier: MIT
+// The exploration state machine of section 8.3 of the dissertation: drive down the centre of
+// the corridor on the filtered heading, slow down near the end, stop at the end (1.5 m by
+// default), probe the sides and choose the open one by frame entropy (an open corridor has a
+// much higher entropy than a wall, chapter 6), turn 90 degrees towards it, turn 180 degrees
+// at a dead end, and recover when facing a wall, too close to a wall or without valid
+// perception for too long (stop, then rotate a full turn and head for the highest entropy).
+//
+// Conventions. Perception input: heading_deg > 0 means the robot is turned to the RIGHT of
+// the corridor axis (clockwise seen from above); lateral_m > 0 means right of the centre line.
+// Odometry and the output command follow REP-103 (hal/base.h): theta and w counter-clockwise.
+// So a robot turned right (heading > 0) is corrected by a positive (CCW) w.
+//
+// A full clockwise turn of entropies can be handed to a junction classifier (chapter 6, see
+// core/junction_classifier.h when present) through ExplorerConfig::classify; without one the
+// explorer compares entropies itself. Every transition is recorded with its reason in a fixed
+// ring that the firmware drains (pop_transition) and logs.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "core/status.h"
+
+namespace lrnav::explore {
+
+enum class State : uint8_t {
+  startup,        // waiting for valid perception
+  follow,         // driving down the corridor
+  stop_at_end,    // braking at the end of the corridor
+  probe_first,    // turning 90 deg to the first side and sampling its entropy
+  probe_second,   // turning to the other side (180 deg) and sampling
+  scan,           // a full clockwise turn recording entropy per angle
+  turn,           // turning to the chosen direction
+  turn_around,    // 180 deg at a dead end
+  recover,        // stopped after a fault (wall ahead, too close, perception lost, stall)
+  back_off,       // reversing a short way after a stall
+};
+inline constexpr int kStateCount = 10;
+const char* state_name(State s);
+
+enum class Reason : uint8_t {
+  none,
+  perception_ready,      // startup: perception valid
+  startup_timeout,       // startup: no valid perception within the timeout
+  started_at_end,        // startup: the end is already within the stop distance
+  end_detected,          // follow: distance to end <= stop distance
+  stopped,               // stop_at_end: the base has stopped
+  first_side_open,       // probe: the first side is open: continue there
+  first_side_closed,     // probe: the first side is a wall: try the other
+  second_side_open,      // probe: the second side is open
+  dead_end,              // probe or scan: no side open: turn around
+  scan_classified,       // scan: the classifier named the open directions
+  scan_best_entropy,     // scan: heading for the highest entropy (no classifier)
+  turn_done,             // turn/turn_around: reached the target angle
+  turn_timeout,          // turn/turn_around/scan: took too long: recover
+  facing_wall,           // follow/startup: the end is closer than too_close_m
+  too_close_to_wall,     // follow: lateral clearance below the limit
+  perception_invalid,    // no valid perception for longer than invalid_recover_s
+  stalled,               // commanded motion but the base did not move (or reported a stall)
+  recovered_stop,        // recover: stopped: scan for the corridor
+  backed_off,            // back_off: reversed far enough: scan
+};
+const char* reason_name(Reason r);
+
+// Perception as the explorer sees it (the controller fills it from PerceptionOutput).
+struct Percept {
+  bool valid = false;          // a usable frame was processed
+  bool heading_valid = false;
+  float heading_deg = 0.0f;    // filtered; > 0 turned right of the corridor axis
+  bool distance_valid = false;
+  float distance_m = 0.0f;     // to the end of the corridor
+  float entropy = 0.0f;        // frame entropy, bits
+  bool lateral_valid = false;  // optional centring cue
+  float lateral_m = 0.0f;      // > 0 right of the centre line
+  float width_m = 0.0f;        // corridor width, when lateral_valid
+};
+
+// Odometry in REP-103 (theta CCW), as hal::Odometry gives it.
+struct Odom {
+  double theta_rad = 0.0;
+  float v_mps = 0.0f;
+  float w_radps = 0.0f;
+  double x_m = 0.0;
+  double y_m = 0.0;
+};
+
+struct Input {
+  int64_t t_us = 0;
+  Percept percept{};
+  Odom odom{};
+  bool base_stalled = false;   // stall or bumper bits from the base
+  bool motion_inhibited = false;  // the watchdog holds the base: no stall detection
+};
+
+struct Command {
+  float v_mps = 0.0f;   // forward
+  float w_radps = 0.0f; // counter-clockwise
+};
+
+// Junction classifier hook: entropy of n frames over a full clockwise turn, step_deg apart.
+// Fills open_deg (clockwise from the first frame) and n_open; returns false when it cannot
+// classify. The firmware adapts core/junction_classifier.h to this when it is built.
+using ClassifyFn = bool (*)(void* ctx, const float* entropy, int n, float step_deg,
+                            std::array<float, 4>& open_deg, int& n_open);
+
+struct ExplorerConfig {
+  // Limits (the command is always clamped to these).
+  float max_speed_mps = 0.40f;
+  float max_turn_dps = 45.0f;
+  float accel_mps2 = 0.5f;            // command slew limit
+  float turn_accel_dps2 = 120.0f;
+  // Follow.
+  float heading_gain = 1.5f;          // w [rad/s] per rad of heading error
+  float lateral_gain = 0.6f;          // rad of target heading per m of lateral offset
+  float max_lateral_heading_deg = 15.0f;
+  float stop_distance_m = 1.5f;       // stop when the end is this close
+  float slow_zone_m = 1.5f;           // slow down over this distance before the stop
+  float min_speed_frac = 0.25f;       // slowest follow speed near the end, fraction of max
+  float align_heading_deg = 25.0f;    // beyond this |heading| the robot turns in place
+  int end_confirm_frames = 3;         // consecutive frames under the stop distance
+  float follow_settle_s = 1.0f;       // after a turn: no end/wall decisions, low speed
+  float too_close_m = 0.8f;           // end closer than this: facing a wall -> recover
+  float side_clearance_m = 0.10f;     // footprint-to-wall gap (lateral cue) -> recover
+  float robot_half_width_m = 0.245f;
+  float invalid_stop_s = 0.15f;       // perception invalid: stop translating after this
+  float invalid_recover_s = 2.0f;     // ... and recover after this
+  // Stop and probe.
+  float stopped_speed_mps = 0.02f;
+  float stop_timeout_s = 2.0f;
+  float probe_sample_s = 0.5f;        // entropy sampling time at each probe angle
+  float open_fraction = 0.5f;         // open: H >= H_wall + f * (H_corridor - H_wall)
+  float open_min_gain_bits = 0.25f;   // ... and H - H_wall at least this
+  bool probe_left_first = true;       // order of the first junction; alternates afterwards
+  bool scan_at_junction = false;      // full 360 scan at each end (needs classify to pay off)
+  // Turns.
+  float turn_tolerance_deg = 3.0f;
+  float turn_gain = 2.5f;             // w per rad of remaining angle
+  float min_turn_dps = 8.0f;
+  float turn_timeout_s = 12.0f;
+  // Scan and recovery.
+  float scan_turn_dps = 30.0f;
+  float scan_step_deg = 3.0f;         // entropy bin width (the data sets use 3 deg)
+  float scan_timeout_s = 30.0f;
+  float stall_speed_mps = 0.03f;      // measured speed below this ...
+  float stall_time_s = 1.0f;          // ... for this long while commanding >= 0.1 m/s: stall
+  float back_off_m = 0.25f;
+  float back_off_speed_mps = 0.10f;
+  float back_off_timeout_s = 4.0f;
+  float startup_timeout_s = 3.0f;
+  int startup_valid_frames = 5;
+  // Optional junction classifier.
+  ClassifyFn classify = nullptr;
+  void* classify_ctx = nullptr;
+};
+
+// Checks every field; Errc::invalid_argument with *why naming the field.
+Status validate(const ExplorerConfig& c, const char** why);
+
+struct Transition {
+  int64_t t_us = 0;
+  State from = State::startup;
+  State to = State::startup;
+  Reason reason = Reason::none;
+};
+
+struct ExplorerStats {
+  uint32_t transitions = 0;
+  uint32_t dropped_transitions = 0;  // ring overflow (the firmware drains too rarely)
+  uint32_t ends = 0;
+  uint32_t turns = 0;                // 90 deg turns taken at ends
+  uint32_t dead_ends = 0;
+  uint32_t recoveries = 0;
+  uint32_t scans = 0;
+  uint32_t state_entries[kStateCount] = {};
+};
+
+inline constexpr int kScanBins = 360;     // at 1 deg steps at most
+inline constexpr int kTransitionRing = 32;
+
+class Explorer {
+ public:
+  Explorer() = default;
+  Status init(const ExplorerConfig& cfg);
+  void reset(int64_t t_us);
+
+  // One control step; returns the clamped velocity command.
+  Command step(const Input& in);
+
+  [[nodiscard]] State state() const { return state_; }
+  [[nodiscard]] Reason last_reason() const { return last_reason_; }
+  [[nodiscard]] const ExplorerStats& stats() const { return stats_; }
+  [[nodiscard]] const ExplorerConfig& config() const { return cfg_; }
+  [[nodiscard]] Command last_command() const { return cmd_; }
+  // Oldest unread transition; false when none.
+  bool pop_transition(Transition& out);
+  [[nodiscard]] int pending_transitions() const { return ring_count_; }
+  // The last scan (for logs and tests): entropy per bin, clockwise from the scan start.
+  [[nodiscard]] int scan_bins() const { return scan_n_; }
+  [[nodiscard]] float scan_entropy(int i) const;
+  // Entropy references used by the probe decision.
+  [[nodiscard]] float corridor_entropy() const { return h_corridor_; }
+  [[nodiscard]] float wall_entropy() const { return h_wall_; }
+  [[nodiscard]] float probe_entropy(int side) const { return side == 0 ? h_first_ : h_second_; }
+
+ private:
+  void enter(State s, Reason r, int64_t t_us);
+  Command follow(const Input& in);
+  [[nodiscard]] Command rotate(double remaining_ccw_rad, float max_dps) const;
+  void start_turn(State s, double delta_ccw_rad, Reason r, int64_t t_us);
+  void start_scan(Reason r, int64_t t_us);
+  void finish_scan(const Input& in);
+  void finish_probe_side(const Input& in);
+  [[nodiscard]] float side_threshold() const;
+  [[nodiscard]] bool side_open(float h) const;
+  [[nodiscard]] float elapsed_s(int64_t t_us) const;
+  Command limit(Command c, float dt);
+
+  ExplorerConfig cfg_{};
+  State state_ = State::startup;
+  Reason last_reason_ = Reason::none;
+  int64_t state_t0_us_ = 0;
+  int64_t last_t_us_ = -1;
+  Command cmd_{};
+  ExplorerStats stats_{};
+
+  // Follow.
+  int end_frames_ = 0;
+  int valid_frames_ = 0;
+  int64_t last_valid_us_ = 0;
+  int64_t stall_since_us_ = -1;
+  bool from_stall_ = false;
+  float h_corridor_ = 0.0f;    // max entropy seen facing down the current corridor
+  float h_wall_ = 0.0f;        // entropy facing the end wall at the stop
+  bool has_corridor_h_ = false;
+  bool corridor_fresh_ = true;
+
+  // Turns: odometric rotation accumulated from successive theta differences (CCW).
+  double theta_ = 0.0;
+  bool have_theta_ = false;
+  double turned_ = 0.0;
+  double turn_goal_ = 0.0;
+  double back_x_ = 0.0, back_y_ = 0.0;
+  bool sampling_ = false;      // probe: at the angle, sampling entropy
+  int64_t sample_t0_us_ = 0;
+  float sample_sum_ = 0.0f;
+  int sample_n_ = 0;
+  float h_first_ = 0.0f;
+  float h_second_ = 0.0f;
+  bool left_first_ = true;     // side probed first at this end
+  bool next_left_first_ = true;
+
+  // Scan.
+  int scan_n_ = 0;
+  std::array<float, kScanBins> scan_sum_{};
+  std::array<uint16_t, kScanBins> scan_cnt_{};
+  std::array<float, kScanBins> scan_mean_{};
+  bool scan_for_junction_ = false;
+
+  // Transition ring.
+  std::array<Transition, kTransitionRing> ring_{};
+  int ring_head_ = 0;
+  int ring_count_ = 0;
+};
+
+// Angle helpers (radians).
+double wrap_pi(double a);
+
+}  // namespace lrnav::explore

@@ -1,0 +1,257 @@
+// SPDX-License-Identifier: MIT
+#include "firmware/controller.h"
+
+#include <cmath>
+
+namespace lrnav::fw {
+
+namespace {
+constexpr const char* kComp = "controller";
+
+bool bad_budget(uint32_t b) { return b == 0 || b > 1000000u; }
+}  // namespace
+
+const char* fault_name(uint8_t bit) {
+  switch (bit) {
+    case fault_none: return "none";
+    case fault_perception_stale: return "perception_stale";
+    case fault_camera_stall: return "camera_stall";
+    case fault_base_lost: return "base_lost";
+    case fault_base_stall: return "base_stall";
+    default: return "unknown";
+  }
+}
+
+Status validate(const ControllerConfig& c, const char** why) {
+  const char* w = nullptr;
+  if (!(c.frame_rate_hz >= 1.0f && c.frame_rate_hz <= 240.0f)) w = "frame_rate_hz must be 1..240";
+  else if (!(c.base_rate_hz >= 1.0f && c.base_rate_hz <= 240.0f)) w = "base_rate_hz must be 1..240";
+  else if (!(c.stats_period_s >= 0.1f && c.stats_period_s <= 3600.0f)) w = "stats_period_s must be 0.1..3600";
+  else if (bad_budget(c.tick_budget_us)) w = "tick_budget_us must be 1..1000000";
+  else if (bad_budget(c.camera_budget_us) || c.camera_budget_us > c.tick_budget_us)
+    w = "camera_budget_us must be 1..tick_budget_us";
+  else if (bad_budget(c.explorer_budget_us) || c.explorer_budget_us > c.tick_budget_us)
+    w = "explorer_budget_us must be 1..tick_budget_us";
+  else if (bad_budget(c.watchdog_budget_us)) w = "watchdog_budget_us must be 1..1000000";
+  else if (bad_budget(c.base_budget_us) || c.base_budget_us > c.tick_budget_us)
+    w = "base_budget_us must be 1..tick_budget_us";
+  else if (bad_budget(c.stats_budget_us) || c.stats_budget_us > c.tick_budget_us)
+    w = "stats_budget_us must be 1..tick_budget_us";
+  else if (c.camera_wait_ms < 0 || c.camera_wait_ms > 100) w = "camera_wait_ms must be 0..100";
+  else if (c.perception_timeout_us < 10000 || c.perception_timeout_us > 5000000)
+    w = "perception_timeout_us must be 10000..5000000";
+  else if (c.camera_stall_us < 10000 || c.camera_stall_us > 5000000)
+    w = "camera_stall_us must be 10000..5000000";
+  else if (c.base_timeout_us < 10000 || c.base_timeout_us > 5000000)
+    w = "base_timeout_us must be 10000..5000000";
+  if (w != nullptr) {
+    if (why != nullptr) *why = w;
+    return Errc::invalid_argument;
+  }
+  const char* ew = nullptr;
+  if (!explore::validate(c.explorer, &ew)) {
+    if (why != nullptr) *why = ew;
+    return Errc::invalid_argument;
+  }
+  if (why != nullptr) *why = "";
+  return {};
+}
+
+Controller::Controller(hal::Camera& camera, hal::Base& base, hal::Clock& clock, hal::Log& log,
+                       PerceptionStage& perception, const hal::Clock* cpu)
+    : camera_(camera), base_(base), clock_(clock), log_(log), perception_(perception),
+      cpu_(cpu != nullptr ? *cpu : clock) {}
+
+Status Controller::init(const ControllerConfig& cfg) {
+  const char* why = nullptr;
+  if (Status s = validate(cfg, &why); !s) {
+    hal::logf(log_, hal::LogLevel::error, kComp, "invalid configuration: %s", why);
+    return s;
+  }
+  cfg_ = cfg;
+  // The task table: constant after init. Priority 0 runs first in a tick.
+  const sched::TaskSpec table[] = {
+      {"camera", &Controller::task_camera, this, cfg.frame_rate_hz, cfg.camera_budget_us, 0, false},
+      {"explorer", &Controller::task_explorer, this, cfg.frame_rate_hz, cfg.explorer_budget_us, 1, false},
+      {"watchdog", &Controller::task_watchdog, this, 0.0f, cfg.watchdog_budget_us, 2, true},
+      {"base", &Controller::task_base, this, cfg.base_rate_hz, cfg.base_budget_us, 3, false},
+      {"stats", &Controller::task_stats, this, 1.0f / cfg.stats_period_s, cfg.stats_budget_us, 9, false},
+  };
+  if (Status s = sched_.init(table, static_cast<int>(sizeof table / sizeof table[0]), cfg.tick_budget_us); !s) {
+    hal::logf(log_, hal::LogLevel::error, kComp, "task table rejected at task %d: %s",
+              sched_.bad_task(), sched_.bad_reason());
+    return s;
+  }
+  if (Status s = explorer_.init(cfg.explorer); !s) {
+    hal::logf(log_, hal::LogLevel::error, kComp, "explorer rejected its configuration");
+    return s;
+  }
+  tel_ = Telemetry{};
+  initialised_ = true;
+  return {};
+}
+
+Status Controller::start() {
+  if (!initialised_) return Errc::bad_state;
+  if (Status s = camera_.start(); !s) {
+    hal::logf(log_, hal::LogLevel::error, kComp, "camera start failed: %s", errc_name(s.code));
+    return s;
+  }
+  if (Status s = base_.open(); !s) {
+    hal::logf(log_, hal::LogLevel::error, kComp, "base open failed: %s", errc_name(s.code));
+    camera_.stop();
+    return s;
+  }
+  (void)base_.command_velocity(0.0f, 0.0f);
+  if (Status s = base_.enable_motors(true); !s) {
+    hal::logf(log_, hal::LogLevel::error, kComp, "enabling the motors failed: %s", errc_name(s.code));
+    base_.close();
+    camera_.stop();
+    return s;
+  }
+  started_us_ = clock_.now_us();
+  explorer_.reset(started_us_);
+  last_frame_us_ = -1;
+  last_valid_us_ = -1;
+  prev_faults_ = 0;
+  started_ = true;
+  hal::logf(log_, hal::LogLevel::notice, kComp, "started: %d tasks, tick budget %u us, perception '%s'",
+            sched_.size(), static_cast<unsigned>(cfg_.tick_budget_us), perception_.name());
+  return {};
+}
+
+void Controller::stop() {
+  if (!started_) return;
+  (void)base_.command_velocity(0.0f, 0.0f);
+  (void)base_.update(clock_.now_us());
+  (void)base_.enable_motors(false);
+  base_.close();
+  camera_.stop();
+  started_ = false;
+  log_stats(hal::LogLevel::info);
+}
+
+void Controller::tick() { tick_at(clock_.now_us()); }
+
+void Controller::tick_at(int64_t now_us) {
+  if (!started_) return;
+  tel_.t_us = now_us;
+  ++tel_.tick;
+  tel_.new_frame = false;
+  tel_.n_transitions = 0;
+  sched_.tick(now_us, cpu_);
+}
+
+int64_t Controller::next_tick_us() const { return sched_.next_due_us(); }
+
+void Controller::task_camera(void* self, int64_t now) { static_cast<Controller*>(self)->run_camera(now); }
+void Controller::task_explorer(void* self, int64_t now) { static_cast<Controller*>(self)->run_explorer(now); }
+void Controller::task_watchdog(void* self, int64_t now) { static_cast<Controller*>(self)->run_watchdog(now); }
+void Controller::task_base(void* self, int64_t now) { static_cast<Controller*>(self)->run_base(now); }
+void Controller::task_stats(void* self, int64_t now) { static_cast<Controller*>(self)->run_stats(now); }
+
+void Controller::run_camera(int64_t now_us) {
+  const Status s = camera_.next_frame(frame_, cfg_.camera_wait_ms);
+  if (!s) {
+    if (s.code == Errc::timeout) ++tel_.camera_timeouts;
+    return;
+  }
+  last_frame_us_ = now_us;
+  const float speed = tel_.odom.v_mps;
+  const PerceptionSample p = perception_.process(frame_.frame, frame_.t_us, speed);
+  tel_.perception = p;
+  tel_.perception_t_us = frame_.t_us;
+  tel_.new_frame = true;
+  ++tel_.frames;
+  if (p.valid) last_valid_us_ = now_us;
+}
+
+void Controller::run_explorer(int64_t now_us) {
+  explore::Input in;
+  in.t_us = now_us;
+  const PerceptionSample& p = tel_.perception;
+  // Perception older than the timeout is not used for steering.
+  const bool fresh = last_valid_us_ >= 0 && now_us - last_valid_us_ <= cfg_.perception_timeout_us;
+  in.percept.valid = p.valid && fresh;
+  in.percept.heading_valid = p.heading_valid;
+  in.percept.heading_deg = p.heading_deg;
+  in.percept.distance_valid = p.distance_valid;
+  in.percept.distance_m = p.distance_m;
+  in.percept.entropy = p.entropy;
+  in.percept.lateral_valid = p.lateral_valid;
+  in.percept.lateral_m = p.lateral_m;
+  in.percept.width_m = p.width_m;
+  const hal::Odometry& o = tel_.odom;
+  in.odom.theta_rad = o.theta_rad;
+  in.odom.v_mps = o.v_mps;
+  in.odom.w_radps = o.w_radps;
+  in.odom.x_m = o.x_m;
+  in.odom.y_m = o.y_m;
+  in.base_stalled = (tel_.faults & fault_base_stall) != 0;
+  in.motion_inhibited = !tel_.motion_allowed;
+  tel_.explorer_cmd = explorer_.step(in);
+  explore::Transition tr;
+  while (explorer_.pop_transition(tr)) {
+    hal::logf(log_, hal::LogLevel::info, "explorer", "t=%.3f %s -> %s (%s)",
+              static_cast<double>(tr.t_us - started_us_) * 1e-6, explore::state_name(tr.from),
+              explore::state_name(tr.to), explore::reason_name(tr.reason));
+    if (tel_.n_transitions < kTelemetryTransitions)
+      tel_.transitions[static_cast<size_t>(tel_.n_transitions++)] = tr;
+  }
+  tel_.state = explorer_.state();
+  tel_.reason = explorer_.last_reason();
+}
+
+void Controller::run_watchdog(int64_t now_us) {
+  uint8_t f = fault_none;
+  const int64_t valid_ref = last_valid_us_ >= 0 ? last_valid_us_ : started_us_;
+  const int64_t frame_ref = last_frame_us_ >= 0 ? last_frame_us_ : started_us_;
+  if (last_valid_us_ < 0 || now_us - valid_ref > cfg_.perception_timeout_us) f |= fault_perception_stale;
+  const hal::CameraState cs = camera_.status().state;
+  if (now_us - frame_ref > cfg_.camera_stall_us || cs != hal::CameraState::streaming)
+    f |= fault_camera_stall;
+  const hal::BaseStatus bs = base_.status();
+  if (bs.state != hal::BaseState::enabled || !bs.motors_enabled) f |= fault_base_lost;
+  if (cfg_.require_base_rx && (bs.last_rx_us <= 0 || now_us - bs.last_rx_us > cfg_.base_timeout_us))
+    f |= fault_base_lost;
+  if (bs.stall_left || bs.stall_right || bs.bumpers != 0) f |= fault_base_stall;
+
+  const uint8_t gating = f & static_cast<uint8_t>(fault_perception_stale | fault_camera_stall | fault_base_lost);
+  const bool allowed = gating == 0;
+  if (!allowed && tel_.motion_allowed) tel_.fault_since_us = now_us;
+  if (allowed) tel_.fault_since_us = -1;
+  tel_.motion_allowed = allowed;
+  tel_.faults = f;
+  const uint8_t changed = static_cast<uint8_t>(f ^ prev_faults_);
+  for (uint8_t bit = 1; bit != 0 && bit <= fault_base_stall; bit = static_cast<uint8_t>(bit << 1)) {
+    if ((changed & bit) == 0) continue;
+    const bool on = (f & bit) != 0;
+    hal::logf(log_, on ? hal::LogLevel::warning : hal::LogLevel::notice, "watchdog", "%s %s",
+              fault_name(bit), on ? "raised: commanding zero velocity" : "cleared");
+  }
+  prev_faults_ = f;
+  tel_.cmd = allowed ? tel_.explorer_cmd : explore::Command{};
+  (void)base_.command_velocity(tel_.cmd.v_mps, tel_.cmd.w_radps);
+}
+
+void Controller::run_base(int64_t now_us) {
+  (void)base_.update(now_us);
+  tel_.odom = base_.odometry();
+}
+
+void Controller::run_stats(int64_t) { log_stats(hal::LogLevel::debug); }
+
+void Controller::log_stats(hal::LogLevel level) {
+  if (static_cast<int>(level) > static_cast<int>(log_.threshold)) return;
+  const sched::TickStats& ts = sched_.tick_stats();
+  hal::logf(log_, level, "sched", "ticks=%u mean=%.1fus max=%uus overruns=%u", ts.ticks,
+            static_cast<double>(ts.mean_us()), ts.max_us, ts.overruns);
+  for (int i = 0; i < sched_.size(); ++i) {
+    const sched::TaskStats& s = sched_.stats(i);
+    hal::logf(log_, level, "sched", "%-9s n=%u min=%u mean=%.1f max=%u us overruns=%u slips=%u skips=%u",
+              sched_.task(i).name, s.count, s.min_us, static_cast<double>(s.mean_us()), s.max_us,
+              s.overruns, s.slips, s.skips);
+  }
+}
+
+}  // namespace lrnav::fw
