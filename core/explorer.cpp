@@ -348,8 +348,10 @@ void Explorer::finish_scan(const Input& in) {
     for (int d = -r; d <= r; ++d) s += scan_mean_[static_cast<size_t>(bin_of(cw_deg + static_cast<float>(d) * step))];
     return s / static_cast<float>(2 * r + 1);
   };
+  // The robot is past the full turn by (-turned_ - 2 pi): count that overshoot in.
+  const double overshoot_cw = -turned_ - 2.0 * kPi;
   auto turn_to_cw = [&](float cw_deg, Reason r) {
-    const double delta = wrap_pi(-static_cast<double>(cw_deg) * static_cast<double>(kDeg));
+    const double delta = wrap_pi(-(static_cast<double>(cw_deg) * static_cast<double>(kDeg) - overshoot_cw));
     start_turn(State::turn, delta, r, in.t_us);
   };
 
@@ -396,14 +398,21 @@ void Explorer::finish_scan(const Input& in) {
     }
     return;
   }
-  // Recovery: head for the highest (smoothed) entropy.
-  int best = 0;
+  // Recovery: head for the highest (smoothed) entropy; on a plateau, for its middle.
   float best_h = -1.0f;
-  for (int i = 0; i < n; ++i) {
-    const float h = around(static_cast<float>(i) * step, 2.0f * step);
-    if (h > best_h) { best_h = h; best = i; }
+  for (int i = 0; i < n; ++i) best_h = std::fmax(best_h, around(static_cast<float>(i) * step, 2.0f * step));
+  const float tie = best_h - 0.01f * std::fabs(best_h) - 1e-6f;
+  int best_start = 0, best_len = 0;
+  for (int i = 0; i < n; ++i) {  // longest circular run of bins at the maximum
+    if (around(static_cast<float>(i) * step, 2.0f * step) < tie) continue;
+    if (i > 0 && around(static_cast<float>(i - 1) * step, 2.0f * step) >= tie) continue;  // not a run start
+    int len = 0;
+    while (len < n && around(static_cast<float>(i + len) * step, 2.0f * step) >= tie) ++len;
+    if (len > best_len) { best_len = len; best_start = i; }
   }
-  turn_to_cw(static_cast<float>(best) * step, Reason::scan_best_entropy);
+  if (best_len == 0) best_len = 1;
+  const float best_cw = (static_cast<float>(best_start) + 0.5f * static_cast<float>(best_len - 1)) * step;
+  turn_to_cw(best_cw, Reason::scan_best_entropy);
 }
 
 Command Explorer::step(const Input& in) {

@@ -1,0 +1,555 @@
+// SPDX-License-Identifier: MIT
+// Every transition of the exploration state machine, driven by scripted perception and a
+// kinematic robot that integrates the explorer's own commands into odometry (REP-103).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <numbers>
+#include <vector>
+
+#include "core/explorer.h"
+
+namespace {
+
+using namespace lrnav::explore;
+constexpr double kPi = std::numbers::pi;
+constexpr double kDeg = kPi / 180.0;
+
+// Entropy of the scripted world: high towards open directions (absolute odometric theta, CCW),
+// low towards walls.
+struct Scene {
+  std::vector<double> open_theta;  // radians, CCW
+  float h_open = 5.0f, h_wall = 3.0f;
+  float entropy(double theta) const {
+    for (double o : open_theta)
+      if (std::fabs(wrap_pi(theta - o)) < 20.0 * kDeg) return h_open;
+    return h_wall;
+  }
+};
+
+struct Harness {
+  Explorer ex;
+  ExplorerConfig cfg;
+  int64_t t = 1'000'000;
+  int64_t dt = 33'333;
+  Odom odom;
+  Percept p;
+  bool stalled = false;
+  bool inhibited = false;
+  bool rotates = true;    // the base obeys w
+  bool translates = true; // the base obeys v
+  Command cmd;
+  std::vector<Transition> log;
+  std::function<void(Harness&)> script;  // updates p before each step
+
+  explicit Harness(ExplorerConfig c = {}) : cfg(c) {
+    EXPECT_TRUE(ex.init(cfg).ok());
+    ex.reset(t);
+    p = corridor(10.0f);
+  }
+  static Percept corridor(float dist, float heading = 0.0f) {
+    Percept q;
+    q.valid = q.heading_valid = q.distance_valid = true;
+    q.heading_deg = heading;
+    q.distance_m = dist;
+    q.entropy = 5.2f;
+    return q;
+  }
+  void step() {
+    if (script) script(*this);
+    Input in;
+    in.t_us = t;
+    in.percept = p;
+    in.odom = odom;
+    in.base_stalled = stalled;
+    in.motion_inhibited = inhibited;
+    cmd = ex.step(in);
+    const double s = static_cast<double>(dt) * 1e-6;
+    odom.v_mps = translates ? cmd.v_mps : 0.0f;
+    odom.w_radps = rotates ? cmd.w_radps : 0.0f;
+    odom.theta_rad = wrap_pi(odom.theta_rad + odom.w_radps * s);
+    odom.x_m += odom.v_mps * s * std::cos(odom.theta_rad);
+    odom.y_m += odom.v_mps * s * std::sin(odom.theta_rad);
+    t += dt;
+    Transition tr;
+    while (ex.pop_transition(tr)) log.push_back(tr);
+  }
+  void run(double seconds) {
+    const int n = static_cast<int>(seconds * 1e6 / static_cast<double>(dt));
+    for (int i = 0; i < n; ++i) step();
+  }
+  // Steps until the state is s; false after max_s.
+  bool run_until(State s, double max_s = 30.0) {
+    const int n = static_cast<int>(max_s * 1e6 / static_cast<double>(dt));
+    for (int i = 0; i < n; ++i) {
+      if (ex.state() == s) return true;
+      step();
+    }
+    return ex.state() == s;
+  }
+  const Transition* last() const { return log.empty() ? nullptr : &log.back(); }
+  bool saw(State from, State to, Reason r) const {
+    for (const auto& tr : log)
+      if (tr.from == from && tr.to == to && tr.reason == r) return true;
+    return false;
+  }
+  // Drive from startup into follow.
+  void to_follow() {
+    ASSERT_TRUE(run_until(State::follow, 2.0));
+    run(cfg.follow_settle_s + 0.1);
+  }
+};
+
+// --- startup ---------------------------------------------------------------------------
+
+TEST(Explorer, StartupToFollowOnValidPerception) {
+  Harness h;
+  for (int i = 0; i < h.cfg.startup_valid_frames; ++i) {
+    EXPECT_EQ(h.ex.state(), State::startup);
+    EXPECT_EQ(h.cmd.v_mps, 0.0f);
+    h.step();
+  }
+  EXPECT_EQ(h.ex.state(), State::follow);
+  ASSERT_NE(h.last(), nullptr);
+  EXPECT_EQ(h.last()->from, State::startup);
+  EXPECT_EQ(h.last()->reason, Reason::perception_ready);
+  EXPECT_STREQ(reason_name(h.last()->reason), "perception_ready");
+  EXPECT_STREQ(state_name(h.ex.state()), "follow");
+}
+
+TEST(Explorer, StartupTimeoutRecovers) {
+  Harness h;
+  h.p.valid = false;
+  ASSERT_TRUE(h.run_until(State::recover, 5.0));
+  EXPECT_TRUE(h.saw(State::startup, State::recover, Reason::startup_timeout));
+  EXPECT_GE(static_cast<double>(h.last()->t_us - 1'000'000) * 1e-6, h.cfg.startup_timeout_s);
+}
+
+TEST(Explorer, StartupAtTheEndStops) {
+  Harness h;
+  h.p = Harness::corridor(1.2f);
+  ASSERT_TRUE(h.run_until(State::stop_at_end, 1.0));
+  EXPECT_TRUE(h.saw(State::startup, State::stop_at_end, Reason::started_at_end));
+}
+
+TEST(Explorer, StartupFacingAWallRecovers) {
+  Harness h;
+  h.p = Harness::corridor(0.5f);
+  ASSERT_TRUE(h.run_until(State::recover, 1.0));
+  EXPECT_TRUE(h.saw(State::startup, State::recover, Reason::facing_wall));
+}
+
+// --- follow ----------------------------------------------------------------------------
+
+TEST(Explorer, FollowSteersBackTowardsTheAxisAndTheCentre) {
+  Harness h;
+  h.to_follow();
+  h.p = Harness::corridor(10.0f, 10.0f);  // turned 10 deg right of the axis
+  h.run(0.5);
+  EXPECT_GT(h.cmd.w_radps, 0.0f) << "turned right must give a CCW (left) correction";
+  h.p = Harness::corridor(10.0f, -10.0f);
+  h.run(0.5);
+  EXPECT_LT(h.cmd.w_radps, 0.0f);
+  h.p = Harness::corridor(10.0f, 0.0f);
+  h.p.lateral_valid = true;
+  h.p.lateral_m = 0.3f;  // right of the centre line
+  h.p.width_m = 2.0f;
+  h.run(0.5);
+  EXPECT_GT(h.cmd.w_radps, 0.0f) << "right of the centre must steer left";
+  h.p.lateral_m = -0.3f;
+  h.run(0.5);
+  EXPECT_LT(h.cmd.w_radps, 0.0f);
+}
+
+TEST(Explorer, FollowRespectsLimitsAndSlowsNearTheEnd) {
+  ExplorerConfig c;
+  c.max_speed_mps = 0.3f;
+  c.max_turn_dps = 20.0f;
+  c.scan_turn_dps = 15.0f;
+  Harness h(c);
+  h.to_follow();
+  h.run(2.0);
+  EXPECT_NEAR(h.cmd.v_mps, 0.3f, 1e-4f);
+  h.p = Harness::corridor(10.0f, 25.0f * 0.9f);  // big heading error: w saturates
+  h.run(1.0);
+  EXPECT_LE(std::fabs(h.cmd.w_radps), static_cast<float>(20.0 * kDeg) + 1e-5f);
+  EXPECT_GT(std::fabs(h.cmd.w_radps), static_cast<float>(19.0 * kDeg));
+  EXPECT_LT(h.cmd.v_mps, 0.1f) << "large heading error: turn before driving";
+  h.p = Harness::corridor(2.25f);  // half way into the slow zone
+  h.run(1.5);
+  EXPECT_NEAR(h.cmd.v_mps, 0.3f * 0.5f, 0.01f);
+  h.p.heading_valid = true;
+  h.p.heading_deg = NAN;  // garbage must not leak into the command
+  h.step();
+  EXPECT_TRUE(std::isfinite(h.cmd.w_radps));
+}
+
+TEST(Explorer, FollowStopsAtTheEndAfterConfirmation) {
+  Harness h;
+  h.to_follow();
+  h.p = Harness::corridor(1.4f);
+  for (int i = 0; i < h.cfg.end_confirm_frames - 1; ++i) h.step();
+  EXPECT_EQ(h.ex.state(), State::follow) << "one noisy frame is not an end";
+  h.p = Harness::corridor(3.0f);
+  h.step();
+  h.p = Harness::corridor(1.4f);
+  for (int i = 0; i < h.cfg.end_confirm_frames - 1; ++i) h.step();
+  EXPECT_EQ(h.ex.state(), State::follow) << "the count restarts after a far frame";
+  h.step();
+  EXPECT_EQ(h.ex.state(), State::stop_at_end);
+  EXPECT_TRUE(h.saw(State::follow, State::stop_at_end, Reason::end_detected));
+  EXPECT_EQ(h.ex.stats().ends, 1u);
+}
+
+TEST(Explorer, FollowIgnoresTheEndWhileSettling) {
+  Harness h;
+  ASSERT_TRUE(h.run_until(State::follow, 2.0));
+  h.p = Harness::corridor(1.0f);
+  h.run(h.cfg.follow_settle_s * 0.8);
+  EXPECT_EQ(h.ex.state(), State::follow);
+  ASSERT_TRUE(h.run_until(State::stop_at_end, 1.0));
+}
+
+TEST(Explorer, FollowFacingAWallRecovers) {
+  Harness h;
+  h.to_follow();
+  h.p = Harness::corridor(0.5f);
+  ASSERT_TRUE(h.run_until(State::recover, 1.0));
+  EXPECT_TRUE(h.saw(State::follow, State::recover, Reason::facing_wall));
+  EXPECT_EQ(h.ex.stats().recoveries, 1u);
+}
+
+TEST(Explorer, FollowTooCloseToAWallRecovers) {
+  Harness h;
+  h.to_follow();
+  h.p.lateral_valid = true;
+  h.p.width_m = 1.8f;
+  h.p.lateral_m = 0.5f;  // 0.9 - 0.5 - 0.245 = 0.155 m: fine
+  h.run(0.5);
+  EXPECT_EQ(h.ex.state(), State::follow);
+  h.p.lateral_m = -0.6f;  // 0.055 m
+  h.step();
+  EXPECT_TRUE(h.saw(State::follow, State::recover, Reason::too_close_to_wall));
+}
+
+TEST(Explorer, FollowWithoutPerceptionStopsThenRecovers) {
+  Harness h;
+  h.to_follow();
+  h.run(2.0);
+  ASSERT_GT(h.cmd.v_mps, 0.3f);
+  h.p.valid = false;
+  h.run(h.cfg.invalid_stop_s + 0.6);  // braking from 0.4 m/s takes 0.4 s
+  EXPECT_EQ(h.ex.state(), State::follow);
+  EXPECT_EQ(h.cmd.v_mps, 0.0f) << "no translation without perception";
+  h.p.valid = true;
+  h.p.heading_valid = false;  // frames but no corridor estimate: same thing
+  ASSERT_TRUE(h.run_until(State::recover, h.cfg.invalid_recover_s + 0.5));
+  EXPECT_TRUE(h.saw(State::follow, State::recover, Reason::perception_invalid));
+}
+
+TEST(Explorer, FollowStallRecoversAndBacksOff) {
+  Harness h;
+  h.to_follow();
+  h.run(1.0);
+  h.translates = false;  // wheels spin, robot does not move
+  ASSERT_TRUE(h.run_until(State::recover, h.cfg.stall_time_s + 0.5));
+  EXPECT_TRUE(h.saw(State::follow, State::recover, Reason::stalled));
+  h.translates = true;
+  ASSERT_TRUE(h.run_until(State::back_off, 3.0));
+  EXPECT_TRUE(h.saw(State::recover, State::back_off, Reason::stalled));
+  const double x0 = h.odom.x_m;
+  h.run(0.5);
+  EXPECT_LT(h.cmd.v_mps, 0.0f);
+  EXPECT_LT(h.odom.x_m, x0);
+  ASSERT_TRUE(h.run_until(State::scan, 5.0));
+  EXPECT_TRUE(h.saw(State::back_off, State::scan, Reason::backed_off));
+}
+
+TEST(Explorer, BumperStallRecoversAtOnce) {
+  Harness h;
+  h.to_follow();
+  h.stalled = true;
+  h.step();
+  EXPECT_EQ(h.ex.state(), State::recover);
+  EXPECT_EQ(h.last()->reason, Reason::stalled);
+}
+
+TEST(Explorer, InhibitedMotionIsNotAStall) {
+  Harness h;
+  h.to_follow();
+  h.run(1.0);
+  h.translates = false;
+  h.inhibited = true;  // the watchdog holds the base
+  h.run(h.cfg.stall_time_s * 3);
+  EXPECT_EQ(h.ex.state(), State::follow);
+}
+
+// --- end of corridor: stop, probe, turn --------------------------------------------------
+
+// Drives into an end; the scene decides which sides are open.
+void to_end(Harness& h) {
+  h.to_follow();
+  h.p = Harness::corridor(1.4f);
+  ASSERT_TRUE(h.run_until(State::stop_at_end, 1.0));
+}
+
+void use_scene(Harness& h, Scene s) {
+  h.script = [s](Harness& hh) {
+    if (hh.ex.state() == State::stop_at_end || hh.ex.state() == State::probe_first ||
+        hh.ex.state() == State::probe_second || hh.ex.state() == State::scan ||
+        hh.ex.state() == State::turn || hh.ex.state() == State::turn_around) {
+      hh.p = Harness::corridor(1.4f);
+      hh.p.heading_valid = false;
+      hh.p.entropy = s.entropy(hh.odom.theta_rad);
+    } else {
+      hh.p = Harness::corridor(10.0f);
+    }
+  };
+}
+
+TEST(Explorer, StopThenFirstSideOpenTurnsLeft) {
+  Harness h;
+  to_end(h);
+  use_scene(h, Scene{{kPi / 2}});
+  ASSERT_TRUE(h.run_until(State::probe_first, h.cfg.stop_timeout_s + 0.5));
+  EXPECT_TRUE(h.saw(State::stop_at_end, State::probe_first, Reason::stopped));
+  EXPECT_NEAR(h.ex.wall_entropy(), 3.0f, 1e-4f);
+  h.run(0.3);
+  EXPECT_GT(h.cmd.w_radps, 0.0f) << "left first: CCW";
+  ASSERT_TRUE(h.run_until(State::follow, 10.0));
+  EXPECT_TRUE(h.saw(State::probe_first, State::follow, Reason::first_side_open));
+  EXPECT_NEAR(h.odom.theta_rad, kPi / 2, 4.0 * kDeg);
+  EXPECT_NEAR(h.ex.probe_entropy(0), 5.0f, 1e-4f);
+  EXPECT_EQ(h.ex.stats().turns, 1u);
+}
+
+TEST(Explorer, FirstSideClosedThenSecondSideOpenTurnsRight) {
+  Harness h;
+  to_end(h);
+  use_scene(h, Scene{{-kPi / 2}});
+  ASSERT_TRUE(h.run_until(State::probe_second, 12.0));
+  EXPECT_TRUE(h.saw(State::probe_first, State::probe_second, Reason::first_side_closed));
+  h.run(0.3);
+  EXPECT_LT(h.cmd.w_radps, 0.0f) << "from the left side to the right: clockwise";
+  ASSERT_TRUE(h.run_until(State::follow, 15.0));
+  EXPECT_TRUE(h.saw(State::probe_second, State::follow, Reason::second_side_open));
+  EXPECT_NEAR(h.odom.theta_rad, -kPi / 2, 4.0 * kDeg);
+}
+
+TEST(Explorer, DeadEndTurnsAround) {
+  Harness h;
+  to_end(h);
+  use_scene(h, Scene{{kPi}});  // only the way back is open
+  ASSERT_TRUE(h.run_until(State::turn_around, 20.0));
+  EXPECT_TRUE(h.saw(State::probe_second, State::turn_around, Reason::dead_end));
+  ASSERT_TRUE(h.run_until(State::follow, 10.0));
+  EXPECT_TRUE(h.saw(State::turn_around, State::follow, Reason::turn_done));
+  EXPECT_NEAR(std::fabs(h.odom.theta_rad), kPi, 4.0 * kDeg);
+  EXPECT_EQ(h.ex.stats().dead_ends, 1u);
+}
+
+TEST(Explorer, ProbeOrderAlternatesBetweenEnds) {
+  Harness h;
+  to_end(h);
+  use_scene(h, Scene{{kPi / 2, -kPi / 2}});  // T: both open
+  ASSERT_TRUE(h.run_until(State::follow, 10.0));
+  EXPECT_NEAR(h.odom.theta_rad, kPi / 2, 4.0 * kDeg);  // first end: left
+  h.script = nullptr;
+  h.run(h.cfg.follow_settle_s + 0.1);
+  h.p = Harness::corridor(1.4f);
+  ASSERT_TRUE(h.run_until(State::stop_at_end, 1.0));
+  use_scene(h, Scene{{kPi, 0.0}});  // both sides open again (world turned with the robot)
+  ASSERT_TRUE(h.run_until(State::probe_first, 3.0));
+  h.run(0.3);
+  EXPECT_LT(h.cmd.w_radps, 0.0f) << "second end: right first";
+  ASSERT_TRUE(h.run_until(State::follow, 10.0));
+  EXPECT_NEAR(h.odom.theta_rad, 0.0, 4.0 * kDeg);
+}
+
+TEST(Explorer, OpenSideNeedsMoreEntropyThanTheWall) {
+  Harness h;
+  to_end(h);
+  Scene s{{kPi / 2}};
+  s.h_open = 3.1f;  // barely above the end wall: not open
+  use_scene(h, s);
+  ASSERT_TRUE(h.run_until(State::turn_around, 20.0));
+}
+
+TEST(Explorer, TurnTimeoutRecovers) {
+  Harness h;
+  to_end(h);
+  use_scene(h, Scene{{kPi / 2}});
+  h.rotates = false;  // the base does not turn
+  ASSERT_TRUE(h.run_until(State::recover, h.cfg.stop_timeout_s + h.cfg.turn_timeout_s + 1.0));
+  EXPECT_TRUE(h.saw(State::probe_first, State::recover, Reason::turn_timeout));
+}
+
+TEST(Explorer, TurnAroundTimeoutRecovers) {
+  Harness h;
+  to_end(h);
+  use_scene(h, Scene{{kPi}});
+  ASSERT_TRUE(h.run_until(State::turn_around, 20.0));
+  h.rotates = false;
+  ASSERT_TRUE(h.run_until(State::recover, h.cfg.turn_timeout_s + 1.0));
+  EXPECT_TRUE(h.saw(State::turn_around, State::recover, Reason::turn_timeout));
+}
+
+// --- recovery: scan for the corridor --------------------------------------------------------
+
+TEST(Explorer, RecoveryScansAFullTurnAndHeadsForTheHighestEntropy) {
+  Harness h;
+  h.p = Harness::corridor(0.5f);  // start facing a wall
+  ASSERT_TRUE(h.run_until(State::recover, 1.0));
+  const double open = -100.0 * kDeg;  // the corridor is 100 deg to the right
+  h.script = [open](Harness& hh) {
+    hh.p = Harness::corridor(0.5f);
+    hh.p.entropy = std::fabs(wrap_pi(hh.odom.theta_rad - open)) < 15.0 * kDeg ? 5.0f : 2.5f;
+    if (hh.ex.state() == State::follow) hh.p = Harness::corridor(10.0f);
+  };
+  ASSERT_TRUE(h.run_until(State::scan, 3.0));
+  EXPECT_TRUE(h.saw(State::recover, State::scan, Reason::recovered_stop));
+  h.run(0.5);
+  EXPECT_LT(h.cmd.w_radps, 0.0f) << "the scan turns clockwise";
+  ASSERT_TRUE(h.run_until(State::turn, 360.0 / h.cfg.scan_turn_dps + 5.0));
+  EXPECT_TRUE(h.saw(State::scan, State::turn, Reason::scan_best_entropy));
+  ASSERT_EQ(h.ex.scan_bins(), 120);
+  EXPECT_NEAR(h.ex.scan_entropy(100 / 3), 5.0f, 1e-3f);
+  EXPECT_NEAR(h.ex.scan_entropy(0), 2.5f, 1e-3f);
+  ASSERT_TRUE(h.run_until(State::follow, 10.0));
+  EXPECT_TRUE(h.saw(State::turn, State::follow, Reason::turn_done));
+  EXPECT_NEAR(h.odom.theta_rad, open, 6.0 * kDeg);
+}
+
+TEST(Explorer, ScanWithoutAnyValidFrameRecoversAgain) {
+  Harness h;
+  h.p = Harness::corridor(0.5f);
+  ASSERT_TRUE(h.run_until(State::recover, 1.0));
+  ASSERT_TRUE(h.run_until(State::scan, 3.0));
+  h.p.valid = false;
+  ASSERT_TRUE(h.run_until(State::recover, 20.0));
+  EXPECT_TRUE(h.saw(State::scan, State::recover, Reason::perception_invalid));
+}
+
+TEST(Explorer, ScanTimeoutRecovers) {
+  Harness h;
+  h.p = Harness::corridor(0.5f);
+  ASSERT_TRUE(h.run_until(State::scan, 3.0));
+  h.rotates = false;
+  ASSERT_TRUE(h.run_until(State::recover, h.cfg.scan_timeout_s + 1.0));
+  EXPECT_TRUE(h.saw(State::scan, State::recover, Reason::turn_timeout));
+}
+
+// --- junction scans with and without a classifier ----------------------------------------
+
+bool fake_classifier(void* ctx, const float* entropy, int n, float step_deg, std::array<float, 4>& open,
+                     int& n_open) {
+  auto* calls = static_cast<int*>(ctx);
+  ++*calls;
+  EXPECT_EQ(n, 120);
+  EXPECT_FLOAT_EQ(step_deg, 3.0f);
+  // Open where the entropy is high, as angles clockwise from the first frame.
+  n_open = 0;
+  for (int i = 0; i < n && n_open < 4; ++i) {
+    if (entropy[i] > 4.0f && (i == 0 || entropy[i - 1] <= 4.0f)) open[static_cast<size_t>(n_open++)] = static_cast<float>(i) * step_deg + 18.0f;
+  }
+  return true;
+}
+
+TEST(Explorer, JunctionScanUsesTheClassifier) {
+  ExplorerConfig c;
+  c.scan_at_junction = true;
+  int calls = 0;
+  c.classify = fake_classifier;
+  c.classify_ctx = &calls;
+  Harness h(c);
+  to_end(h);
+  use_scene(h, Scene{{kPi, -kPi / 2}});  // back and right open (an L to the right)
+  ASSERT_TRUE(h.run_until(State::scan, 3.0));
+  EXPECT_TRUE(h.saw(State::stop_at_end, State::scan, Reason::stopped));
+  ASSERT_TRUE(h.run_until(State::turn, 20.0));
+  EXPECT_EQ(calls, 1);
+  EXPECT_TRUE(h.saw(State::scan, State::turn, Reason::scan_classified));
+  ASSERT_TRUE(h.run_until(State::follow, 10.0));
+  EXPECT_NEAR(h.odom.theta_rad, -kPi / 2, 6.0 * kDeg);
+}
+
+TEST(Explorer, JunctionScanWithoutClassifierComparesSides) {
+  ExplorerConfig c;
+  c.scan_at_junction = true;
+  Harness h(c);
+  to_end(h);
+  use_scene(h, Scene{{kPi, kPi / 2}});
+  ASSERT_TRUE(h.run_until(State::turn, 20.0));
+  EXPECT_TRUE(h.saw(State::scan, State::turn, Reason::scan_best_entropy));
+  ASSERT_TRUE(h.run_until(State::follow, 10.0));
+  EXPECT_NEAR(h.odom.theta_rad, kPi / 2, 6.0 * kDeg);
+}
+
+TEST(Explorer, JunctionScanDeadEnd) {
+  ExplorerConfig c;
+  c.scan_at_junction = true;
+  Harness h(c);
+  to_end(h);
+  use_scene(h, Scene{{kPi}});
+  ASSERT_TRUE(h.run_until(State::turn_around, 20.0));
+  EXPECT_TRUE(h.saw(State::scan, State::turn_around, Reason::dead_end));
+  ASSERT_TRUE(h.run_until(State::follow, 10.0));
+  EXPECT_NEAR(std::fabs(h.odom.theta_rad), kPi, 6.0 * kDeg);
+}
+
+// --- bookkeeping -------------------------------------------------------------------------
+
+TEST(Explorer, TransitionRingDropsTheOldestWhenNotDrained) {
+  Explorer ex;
+  ExplorerConfig c;
+  c.startup_valid_frames = 1;
+  c.follow_settle_s = 0.0f;
+  c.end_confirm_frames = 1;
+  ASSERT_TRUE(ex.init(c).ok());
+  Input in;
+  in.percept = Harness::corridor(10.0f);
+  // follow <-> recover (facing wall) <-> scan ... flip the distance to force transitions.
+  int64_t t = 0;
+  for (int i = 0; i < 400; ++i) {
+    in.t_us = t += 33333;
+    in.percept.distance_m = (i % 2 == 0) ? 10.0f : 0.3f;
+    ex.step(in);
+  }
+  EXPECT_LE(ex.pending_transitions(), kTransitionRing);
+  if (ex.stats().transitions > static_cast<uint32_t>(kTransitionRing)) {
+    EXPECT_EQ(ex.stats().dropped_transitions, ex.stats().transitions - kTransitionRing);
+  }
+  Transition tr;
+  int n = 0;
+  while (ex.pop_transition(tr)) ++n;
+  EXPECT_EQ(n, std::min<int>(static_cast<int>(ex.stats().transitions), kTransitionRing));
+  EXPECT_FALSE(ex.pop_transition(tr));
+}
+
+TEST(Explorer, ValidateNamesTheBadField) {
+  ExplorerConfig c;
+  const char* why = nullptr;
+  EXPECT_TRUE(validate(c, &why).ok());
+  c.max_speed_mps = -1.0f;
+  EXPECT_FALSE(validate(c, &why).ok());
+  EXPECT_STREQ(why, "max_speed_mps must be 0.01..2");
+  c = {};
+  c.too_close_m = 2.0f;  // larger than the stop distance
+  EXPECT_FALSE(validate(c, &why).ok());
+  EXPECT_STREQ(why, "too_close_m must be 0..stop_distance_m");
+  c = {};
+  c.scan_step_deg = NAN;
+  EXPECT_FALSE(validate(c, &why).ok());
+  Explorer ex;
+  EXPECT_EQ(ex.init(c).code, lrnav::Errc::invalid_argument);
+}
+
+TEST(Explorer, WrapPi) {
+  EXPECT_NEAR(wrap_pi(3 * kPi / 2), -kPi / 2, 1e-12);
+  EXPECT_NEAR(wrap_pi(-3 * kPi / 2), kPi / 2, 1e-12);
+  EXPECT_NEAR(wrap_pi(0.1), 0.1, 1e-12);
+  EXPECT_EQ(wrap_pi(NAN), 0.0);
+}
+
+}  // namespace
