@@ -25,6 +25,7 @@ const char* state_name(State s) {
   switch (s) {
     case State::startup: return "startup";
     case State::follow: return "follow";
+    case State::approach: return "approach";
     case State::stop_at_end: return "stop_at_end";
     case State::probe_first: return "probe_first";
     case State::probe_second: return "probe_second";
@@ -44,6 +45,7 @@ const char* reason_name(Reason r) {
     case Reason::startup_timeout: return "startup_timeout";
     case Reason::started_at_end: return "started_at_end";
     case Reason::end_detected: return "end_detected";
+    case Reason::at_turn_point: return "at_turn_point";
     case Reason::stopped: return "stopped";
     case Reason::first_side_open: return "first_side_open";
     case Reason::first_side_closed: return "first_side_closed";
@@ -73,6 +75,8 @@ Status validate(const ExplorerConfig& c, const char** why) {
   else if (!in(c.lateral_gain, 0.0f, 10.0f)) w = "lateral_gain must be 0..10";
   else if (!in(c.max_lateral_heading_deg, 0.0f, 45.0f)) w = "max_lateral_heading_deg must be 0..45";
   else if (!in(c.stop_distance_m, 0.3f, 10.0f)) w = "stop_distance_m must be 0.3..10";
+  else if (!in(c.turn_distance_m, 0.3f, 10.0f)) w = "turn_distance_m must be 0.3..10";
+  else if (!in(c.approach_speed_mps, 0.01f, c.max_speed_mps)) w = "approach_speed_mps must be 0.01..max_speed_mps";
   else if (!in(c.slow_zone_m, 0.0f, 20.0f)) w = "slow_zone_m must be 0..20";
   else if (!in(c.min_speed_frac, 0.0f, 1.0f)) w = "min_speed_frac must be 0..1";
   else if (!in(c.align_heading_deg, 1.0f, 90.0f)) w = "align_heading_deg must be 1..90";
@@ -262,6 +266,13 @@ Command Explorer::follow(const Input& in) {
         enter(State::recover, Reason::facing_wall, t);
       } else {
         ++stats_.ends;
+        approach_m_ = static_cast<double>(p.distance_m - cfg_.turn_distance_m);
+        back_x_ = in.odom.x_m;
+        back_y_ = in.odom.y_m;
+        if (approach_m_ > 0.02) {
+          enter(State::approach, Reason::end_detected, t);
+          return {cmd_.v_mps, 0.0f};
+        }
         enter(State::stop_at_end, Reason::end_detected, t);
       }
       return {};
@@ -448,6 +459,20 @@ Command Explorer::step(const Input& in) {
     case State::follow:
       c = follow(in);
       break;
+    case State::approach: {
+      const double dx = in.odom.x_m - back_x_, dy = in.odom.y_m - back_y_;
+      const bool there = std::sqrt(dx * dx + dy * dy) >= approach_m_ ||
+                         (p.valid && p.distance_valid && p.distance_m <= cfg_.turn_distance_m);
+      if (there) {
+        enter(State::stop_at_end, Reason::at_turn_point, t);
+      } else if (elapsed_s(t) > cfg_.stop_timeout_s + static_cast<float>(approach_m_) / cfg_.approach_speed_mps) {
+        enter(State::stop_at_end, Reason::turn_timeout, t);
+      } else {
+        c.v_mps = cfg_.approach_speed_mps;
+        if (p.valid && p.heading_valid) c.w_radps = cfg_.heading_gain * p.heading_deg * kDeg;
+      }
+      break;
+    }
     case State::stop_at_end: {
       if (p.valid) { sample_sum_ += p.entropy; ++sample_n_; }
       const float e = elapsed_s(t);
@@ -552,7 +577,7 @@ Command Explorer::step(const Input& in) {
   }
 
   // Stall: commanded forward motion the base does not make, or the base reports a stall.
-  const bool moving_state = state_ == State::follow || state_ == State::turn ||
+  const bool moving_state = state_ == State::follow || state_ == State::approach || state_ == State::turn ||
                             state_ == State::turn_around || state_ == State::probe_first ||
                             state_ == State::probe_second || state_ == State::scan;
   if (moving_state && !in.motion_inhibited) {

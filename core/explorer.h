@@ -27,6 +27,7 @@ namespace lrnav::explore {
 enum class State : uint8_t {
   startup,        // waiting for valid perception
   follow,         // driving down the corridor
+  approach,       // end detected: creeping on to the turn point (turn_distance_m)
   stop_at_end,    // braking at the end of the corridor
   probe_first,    // turning 90 deg to the first side and sampling its entropy
   probe_second,   // turning to the other side (180 deg) and sampling
@@ -36,7 +37,7 @@ enum class State : uint8_t {
   recover,        // stopped after a fault (wall ahead, too close, perception lost, stall)
   back_off,       // reversing a short way after a stall
 };
-inline constexpr int kStateCount = 10;
+inline constexpr int kStateCount = 11;
 const char* state_name(State s);
 
 enum class Reason : uint8_t {
@@ -45,6 +46,7 @@ enum class Reason : uint8_t {
   startup_timeout,       // startup: no valid perception within the timeout
   started_at_end,        // startup: the end is already within the stop distance
   end_detected,          // follow: distance to end <= stop distance
+  at_turn_point,         // approach: reached turn_distance_m from the end wall
   stopped,               // stop_at_end: the base has stopped
   first_side_open,       // probe: the first side is open: continue there
   first_side_closed,     // probe: the first side is a wall: try the other
@@ -115,6 +117,9 @@ struct ExplorerConfig {
   float lateral_gain = 0.6f;          // rad of target heading per m of lateral offset
   float max_lateral_heading_deg = 15.0f;
   float stop_distance_m = 1.5f;       // stop when the end is this close
+  float turn_distance_m = 1.0f;       // after the stop distance, creep on to this distance
+                                      // (the junction's centre in 1.8..3 m corridors)
+  float approach_speed_mps = 0.15f;
   float slow_zone_m = 1.5f;           // slow down over this distance before the stop
   float min_speed_frac = 0.25f;       // slowest follow speed near the end, fraction of max
   float align_heading_deg = 25.0f;    // beyond this |heading| the robot turns in place
@@ -241,6 +246,7 @@ class Explorer {
   double turned_ = 0.0;
   double turn_goal_ = 0.0;
   double back_x_ = 0.0, back_y_ = 0.0;
+  double approach_m_ = 0.0;    // odometric distance to creep in approach
   bool sampling_ = false;      // probe: at the angle, sampling entropy
   int64_t sample_t0_us_ = 0;
   float sample_sum_ = 0.0f;

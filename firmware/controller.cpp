@@ -195,6 +195,8 @@ void Controller::run_explorer(int64_t now_us) {
     hal::logf(log_, hal::LogLevel::info, "explorer", "t=%.3f %s -> %s (%s)",
               static_cast<double>(tr.t_us - started_us_) * 1e-6, explore::state_name(tr.from),
               explore::state_name(tr.to), explore::reason_name(tr.reason));
+    // Into a new corridor after a turn: the heading filter starts afresh.
+    if (tr.to == explore::State::follow && tr.from != explore::State::startup) perception_.reset();
     if (tel_.n_transitions < kTelemetryTransitions)
       tel_.transitions[static_cast<size_t>(tel_.n_transitions++)] = tr;
   }

@@ -33,6 +33,8 @@ class PerceptionStage {
   virtual ~PerceptionStage() = default;
   // t_us: capture time; speed_mps: measured forward speed (for the filter's prediction).
   virtual PerceptionSample process(const NavFrame& frame, int64_t t_us, float speed_mps) = 0;
+  // A new corridor after a turn: forget the filter state and the gate's reference.
+  virtual void reset() {}
   virtual const char* name() const = 0;
 };
 

@@ -197,9 +197,54 @@ TEST(Explorer, FollowStopsAtTheEndAfterConfirmation) {
   for (int i = 0; i < h.cfg.end_confirm_frames - 1; ++i) h.step();
   EXPECT_EQ(h.ex.state(), State::follow) << "the count restarts after a far frame";
   h.step();
-  EXPECT_EQ(h.ex.state(), State::stop_at_end);
-  EXPECT_TRUE(h.saw(State::follow, State::stop_at_end, Reason::end_detected));
+  EXPECT_EQ(h.ex.state(), State::approach);
+  EXPECT_TRUE(h.saw(State::follow, State::approach, Reason::end_detected));
   EXPECT_EQ(h.ex.stats().ends, 1u);
+}
+
+TEST(Explorer, ApproachCreepsToTheTurnPointByOdometry) {
+  Harness h;
+  h.to_follow();
+  h.p = Harness::corridor(1.4f);  // the estimate stays at 1.4 m: odometry ends the approach
+  ASSERT_TRUE(h.run_until(State::approach, 1.0));
+  const double x0 = h.odom.x_m;
+  h.run(0.5);
+  EXPECT_NEAR(h.cmd.v_mps, h.cfg.approach_speed_mps, 1e-4f);
+  ASSERT_TRUE(h.run_until(State::stop_at_end, 5.0));
+  EXPECT_TRUE(h.saw(State::approach, State::stop_at_end, Reason::at_turn_point));
+  EXPECT_NEAR(h.odom.x_m - x0, 1.4 - h.cfg.turn_distance_m, 0.12);
+}
+
+TEST(Explorer, ApproachEndsWhenTheEstimateReachesTheTurnPoint) {
+  Harness h;
+  h.to_follow();
+  h.p = Harness::corridor(1.4f);
+  ASSERT_TRUE(h.run_until(State::approach, 1.0));
+  h.p = Harness::corridor(0.95f);
+  h.step();
+  EXPECT_EQ(h.ex.state(), State::stop_at_end);
+  EXPECT_EQ(h.last()->reason, Reason::at_turn_point);
+}
+
+TEST(Explorer, ApproachTimeoutStops) {
+  Harness h;
+  h.to_follow();
+  h.p = Harness::corridor(1.4f);
+  ASSERT_TRUE(h.run_until(State::approach, 1.0));
+  h.translates = false;
+  h.inhibited = true;  // held by the watchdog: no stall, but the approach gives up
+  ASSERT_TRUE(h.run_until(State::stop_at_end, 10.0));
+  EXPECT_TRUE(h.saw(State::approach, State::stop_at_end, Reason::turn_timeout));
+}
+
+TEST(Explorer, NoApproachWhenAlreadyAtTheTurnPoint) {
+  ExplorerConfig c;
+  c.turn_distance_m = 1.5f;
+  Harness h(c);
+  h.to_follow();
+  h.p = Harness::corridor(1.4f);
+  ASSERT_TRUE(h.run_until(State::stop_at_end, 1.0));
+  EXPECT_TRUE(h.saw(State::follow, State::stop_at_end, Reason::end_detected));
 }
 
 TEST(Explorer, FollowIgnoresTheEndWhileSettling) {
@@ -291,7 +336,7 @@ TEST(Explorer, InhibitedMotionIsNotAStall) {
 void to_end(Harness& h) {
   h.to_follow();
   h.p = Harness::corridor(1.4f);
-  ASSERT_TRUE(h.run_until(State::stop_at_end, 1.0));
+  ASSERT_TRUE(h.run_until(State::stop_at_end, 5.0));
 }
 
 void use_scene(Harness& h, Scene s) {
@@ -358,7 +403,7 @@ TEST(Explorer, ProbeOrderAlternatesBetweenEnds) {
   h.script = nullptr;
   h.run(h.cfg.follow_settle_s + 0.1);
   h.p = Harness::corridor(1.4f);
-  ASSERT_TRUE(h.run_until(State::stop_at_end, 1.0));
+  ASSERT_TRUE(h.run_until(State::stop_at_end, 5.0));
   use_scene(h, Scene{{kPi, 0.0}});  // both sides open again (world turned with the robot)
   ASSERT_TRUE(h.run_until(State::probe_first, 3.0));
   h.run(0.3);
