@@ -1,0 +1,80 @@
+// SPDX-License-Identifier: MIT
+// A simulated Pioneer 3-AT behind hal::Base: differential drive with the 0.50 m x 0.49 m
+// footprint, speed and acceleration limits, a command watchdog, odometry with seeded drift,
+// and collision detection against the world's walls. A collision stops the base at its last
+// free pose; it is reported through status() (both stall bits and the bumper bits of the
+// side that hit) while the contact lasts, and counted by collisions(). A command that moves
+// away from the wall is obeyed again.
+//
+// truth() is the simulator's own knowledge of the pose, for logging and scoring ONLY: the
+// controller sees the base through hal::Base (odometry, status) and nothing else.
+#pragma once
+
+#include <cstdint>
+
+#include "drivers/sim/wall_map.h"
+#include "hal/base.h"
+
+namespace lrnav::sim {
+
+struct BaseParams {
+  double max_v_mps = 0.75;           // Pioneer 3-AT top speed ~0.7 m/s
+  double max_w_dps = 140.0;
+  double accel_mps2 = 0.6;
+  double rot_accel_dps2 = 300.0;
+  double watchdog_s = 0.5;           // no command for this long: the base stops
+  double odo_scale_sigma = 0.01;     // per-run translational scale error (1 sigma)
+  double odo_rot_scale_sigma = 0.02; // per-run rotational scale error
+  double odo_rot_bias_dps = 0.2;     // per-run gyro-like heading drift (1 sigma)
+  double odo_noise = 0.01;           // relative noise of each odometry increment
+  double battery_v = 12.8;
+  double step_s = 0.005;             // integration step
+  uint64_t seed = 1;
+};
+
+class SimBase final : public hal::Base {
+ public:
+  SimBase(const WallMap& map, const Pose& start, const BaseParams& params = {});
+
+  Status open() override;
+  void close() override;
+  Status enable_motors(bool on) override;
+  Status command_velocity(float v_mps, float w_radps) override;
+  Status update(int64_t now_us) override;
+  hal::Odometry odometry() const override { return odo_; }
+  hal::BaseStatus status() const override;
+
+  // Integrates the motion up to t_us (idempotent for a time already reached). update() and
+  // the simulated camera call it, so frames are rendered at the pose of their capture time.
+  void advance_to(int64_t t_us);
+
+  // --- simulator side (logging and scoring only) ---
+  const Pose& truth() const { return pose_; }
+  double true_v_mps() const { return v_; }
+  double true_w_dps() const { return w_dps_; }   // positive = turning right (world.h)
+  bool in_contact() const { return contact_; }
+  uint32_t collisions() const { return collisions_; }
+  Footprint footprint() const;
+
+ private:
+  const WallMap& map_;
+  BaseParams p_;
+  Pose pose_;
+  hal::BaseState state_ = hal::BaseState::disconnected;
+  bool motors_ = false;
+  double cmd_v_ = 0.0, cmd_w_dps_ = 0.0;  // commanded, world sign for w (positive right)
+  double v_ = 0.0, w_dps_ = 0.0;          // actual
+  int64_t t_us_ = 0;
+  int64_t last_cmd_us_ = 0;
+  bool started_ = false;
+  bool contact_ = false;
+  bool contact_front_ = false;
+  uint32_t collisions_ = 0;
+  // Odometry with drift.
+  hal::Odometry odo_{};
+  double scale_v_ = 1.0, scale_w_ = 1.0, bias_w_dps_ = 0.0;
+  uint64_t rng_ = 1;
+  double gauss();
+};
+
+}  // namespace lrnav::sim

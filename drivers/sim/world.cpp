@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: MIT
+#include "drivers/sim/world.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "drivers/sim/wall_map.h"
+
+namespace lrnav::sim {
+namespace {
+
+constexpr double kMinCorridorWidth = 0.8;  // the footprint's diagonal is 0.70 m
+constexpr double kMaxExtent = 2000.0;      // metres from the origin
+
+bool fail(int& line, std::string& reason, int at, const char* fmt, double a = 0, double b = 0) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, fmt, a, b);
+  line = at;
+  reason = buf;
+  return false;
+}
+
+}  // namespace
+
+bool validate_world(const World& w, int& line, std::string& reason) {
+  line = 0;
+  reason.clear();
+  if (w.corridors.empty()) return fail(line, reason, 0, "no [[corridor]]: the world has no floor");
+  if (w.corridors.size() > 4000) return fail(line, reason, 0, "too many corridors (%g, at most 4000)",
+                                             static_cast<double>(w.corridors.size()));
+  for (const Rect& r : w.corridors) {
+    for (double v : {r.x0, r.z0, r.x1, r.z1}) {
+      if (!std::isfinite(v) || std::fabs(v) > kMaxExtent)
+        return fail(line, reason, r.line, "corridor coordinate %g is beyond +-%g m", v, kMaxExtent);
+    }
+    if (r.x1 <= r.x0) return fail(line, reason, r.line, "degenerate corridor: x1 (%g) must be greater than x0 (%g)", r.x1, r.x0);
+    if (r.z1 <= r.z0) return fail(line, reason, r.line, "degenerate corridor: z1 (%g) must be greater than z0 (%g)", r.z1, r.z0);
+    const double narrow = std::fmin(r.width_x(), r.length_z());
+    if (narrow < kMinCorridorWidth)
+      return fail(line, reason, r.line, "corridor only %g m wide: the robot needs at least %g m", narrow, kMinCorridorWidth);
+  }
+  const WorldStyle& s = w.style;
+  struct Unit { const char* name; double v; };
+  const Unit units[] = {{"wall", s.wall}, {"floor", s.floor}, {"ceiling", s.ceiling},
+                        {"end_wall", s.end_wall}, {"door", s.door}};
+  for (const Unit& u : units) {
+    if (!(u.v >= 0.0 && u.v <= 1.0)) {
+      line = w.style_line;
+      reason = std::string("style ") + u.name + " must be a reflectance in [0, 1]";
+      return false;
+    }
+  }
+  if (!(s.light >= 0.0 && s.light <= 10.0)) return fail(line, reason, w.style_line, "style light must be in [0, 10], got %g", s.light);
+  if (!(s.light_spacing_m == 0.0 || (s.light_spacing_m >= 1.5 && s.light_spacing_m <= 100.0)))
+    return fail(line, reason, w.style_line, "style light_spacing_m must be 0 (no lights) or in [1.5, 100], got %g", s.light_spacing_m);
+  if (!(s.door_spacing_m == 0.0 || (s.door_spacing_m >= 1.5 && s.door_spacing_m <= 100.0)))
+    return fail(line, reason, w.style_line, "style door_spacing_m must be 0 (no doors) or in [1.5, 100], got %g", s.door_spacing_m);
+  if (!(s.ceiling_height_m >= 2.2 && s.ceiling_height_m <= 10.0))
+    return fail(line, reason, w.style_line, "style ceiling_height_m must be in [2.2, 10] m, got %g", s.ceiling_height_m);
+  if (!std::isfinite(w.start.x_m) || !std::isfinite(w.start.z_m) || !std::isfinite(w.start.yaw_deg))
+    return fail(line, reason, w.robot_line, "robot pose is not finite");
+  WallMap map;
+  map.build(w.corridors);
+  if (!map.on_floor(w.start.x_m, w.start.z_m))
+    return fail(line, reason, w.robot_line, "robot not on the floor: (x %g, z %g) is in no corridor", w.start.x_m, w.start.z_m);
+  Footprint f;
+  f.x_m = w.start.x_m;
+  f.z_m = w.start.z_m;
+  f.yaw_deg = w.start.yaw_deg;
+  if (map.collides(f))
+    return fail(line, reason, w.robot_line, "robot footprint (0.50 x 0.49 m) at (x %g, z %g) crosses a wall", w.start.x_m, w.start.z_m);
+  return true;
+}
+
+}  // namespace lrnav::sim

@@ -1,0 +1,170 @@
+// SPDX-License-Identifier: MIT
+// toml++ in no-exceptions mode. The packaged shared library is built with exceptions (its
+// parser lives in toml::ex), so this one file compiles the no-exceptions parser inline.
+#undef TOML_SHARED_LIB
+#define TOML_SHARED_LIB 0
+#undef TOML_HEADER_ONLY
+#define TOML_HEADER_ONLY 1
+#define TOML_EXCEPTIONS 0
+#include <toml++/toml.h>
+
+#include "drivers/sim/world_toml.h"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace lrnav::sim {
+namespace {
+
+class Parser {
+ public:
+  explicit Parser(const std::string& source) : source_(source) {}
+
+  bool fail(int line, const std::string& reason) {
+    error_ = source_ + ":" + std::to_string(line) + ": " + reason;
+    return false;
+  }
+  const std::string& error() const { return error_; }
+
+  static int line_of(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
+
+  static const char* type_name(const toml::node& n) {
+    switch (n.type()) {
+      case toml::node_type::string: return "a string";
+      case toml::node_type::integer: return "an integer";
+      case toml::node_type::floating_point: return "a number";
+      case toml::node_type::boolean: return "a boolean";
+      case toml::node_type::table: return "a table";
+      case toml::node_type::array: return "an array";
+      case toml::node_type::date: return "a date";
+      case toml::node_type::time: return "a time";
+      case toml::node_type::date_time: return "a date-time";
+      default: return "nothing";
+    }
+  }
+
+  // A number (integer or float) at `key` of `t`.
+  bool number(const toml::table& t, const char* where, const char* key, bool required, double& out) {
+    const toml::node* n = t.get(key);
+    if (n == nullptr) {
+      if (!required) return true;
+      return fail(line_of(t), std::string("missing key '") + key + "' in " + where);
+    }
+    if (auto f = n->value<double>(); f && (n->is_floating_point() || n->is_integer())) {
+      out = *f;
+      if (!std::isfinite(out)) return fail(line_of(*n), std::string("'") + key + "' in " + where + " is not finite");
+      return true;
+    }
+    return fail(line_of(*n), std::string("'") + key + "' in " + where + " must be a number, not " + type_name(*n));
+  }
+
+  bool only_keys(const toml::table& t, const char* where, std::initializer_list<const char*> allowed) {
+    for (auto&& [k, v] : t) {
+      bool ok = false;
+      for (const char* a : allowed) ok = ok || k.str() == a;
+      if (!ok) return fail(line_of(v), "unknown key '" + std::string(k.str()) + "' in " + where);
+    }
+    return true;
+  }
+
+  bool parse(const toml::table& root, World& w) {
+    for (auto&& [k, v] : root) {
+      const std::string key(k.str());
+      if (key == "name") {
+        if (!v.is_string()) return fail(line_of(v), std::string("'name' must be a string, not ") + type_name(v));
+        w.name = *v.value<std::string>();
+      } else if (key == "robot") {
+        if (!v.is_table()) return fail(line_of(v), std::string("'robot' must be a table [robot], not ") + type_name(v));
+        if (!robot(*v.as_table(), w)) return false;
+      } else if (key == "corridor") {
+        if (!v.is_array_of_tables())
+          return fail(line_of(v), std::string("'corridor' must be an array of tables [[corridor]], not ") + type_name(v));
+        for (const toml::node& c : *v.as_array()) {
+          if (!corridor(*c.as_table(), w)) return false;
+        }
+      } else if (key == "style") {
+        if (!v.is_table()) return fail(line_of(v), std::string("'style' must be a table [style], not ") + type_name(v));
+        if (!style(*v.as_table(), w)) return false;
+      } else if (key == "obstacle" || key == "person") {
+        return fail(line_of(v), "'" + key + "' is not supported by this simulator yet (issue #10)");
+      } else {
+        return fail(line_of(v), "unknown key '" + key + "' (expected name, [robot], [[corridor]], [style])");
+      }
+    }
+    if (w.robot_line == 0) return fail(1, "missing [robot] table (the start pose)");
+    if (w.corridors.empty()) return fail(1, "no [[corridor]]: the world has no floor");
+    int line = 0;
+    std::string reason;
+    if (!validate_world(w, line, reason)) return fail(line == 0 ? 1 : line, reason);
+    return true;
+  }
+
+  bool robot(const toml::table& t, World& w) {
+    w.robot_line = line_of(t);
+    return only_keys(t, "[robot]", {"x", "z", "yaw_deg"}) && number(t, "[robot]", "x", true, w.start.x_m) &&
+           number(t, "[robot]", "z", true, w.start.z_m) && number(t, "[robot]", "yaw_deg", false, w.start.yaw_deg);
+  }
+
+  bool corridor(const toml::table& t, World& w) {
+    Rect r;
+    r.line = line_of(t);
+    const char* where = "[[corridor]]";
+    if (!only_keys(t, where, {"x0", "z0", "x1", "z1"}) || !number(t, where, "x0", true, r.x0) ||
+        !number(t, where, "z0", true, r.z0) || !number(t, where, "x1", true, r.x1) || !number(t, where, "z1", true, r.z1))
+      return false;
+    w.corridors.push_back(r);
+    return true;
+  }
+
+  bool style(const toml::table& t, World& w) {
+    w.style_line = line_of(t);
+    WorldStyle& s = w.style;
+    const char* where = "[style]";
+    return only_keys(t, where, {"wall", "floor", "ceiling", "end_wall", "door", "light", "light_spacing_m",
+                                "door_spacing_m", "ceiling_height_m"}) &&
+           number(t, where, "wall", false, s.wall) && number(t, where, "floor", false, s.floor) &&
+           number(t, where, "ceiling", false, s.ceiling) && number(t, where, "end_wall", false, s.end_wall) &&
+           number(t, where, "door", false, s.door) && number(t, where, "light", false, s.light) &&
+           number(t, where, "light_spacing_m", false, s.light_spacing_m) &&
+           number(t, where, "door_spacing_m", false, s.door_spacing_m) &&
+           number(t, where, "ceiling_height_m", false, s.ceiling_height_m);
+  }
+
+ private:
+  std::string source_;
+  std::string error_;
+};
+
+}  // namespace
+
+Status parse_world(std::string_view text, const std::string& source, World& out, std::string& error) {
+  toml::parse_result r = toml::parse(text, source);
+  if (!r) {
+    error = source + ":" + std::to_string(r.error().source().begin.line) + ": " + std::string(r.error().description());
+    return Errc::invalid_argument;
+  }
+  World w;
+  w.name = source;
+  Parser p(source);
+  if (!p.parse(r.table(), w)) {
+    error = p.error();
+    return Errc::invalid_argument;
+  }
+  out = std::move(w);
+  error.clear();
+  return {};
+}
+
+Status load_world_file(const std::string& path, World& out, std::string& error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    error = path + ": cannot read the world file";
+    return Errc::io;
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_world(ss.str(), path, out, error);
+}
+
+}  // namespace lrnav::sim

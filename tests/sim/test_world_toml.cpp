@@ -1,0 +1,131 @@
+// SPDX-License-Identifier: MIT
+// World files: every shipped world parses; every kind of malformed file is rejected with the
+// file name, the line of the offending key or table, and the reason.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "drivers/sim/wall_map.h"
+#include "drivers/sim/world_toml.h"
+
+namespace lrnav::sim {
+namespace {
+
+const char* kGood = R"(name = "test"
+[robot]
+x = 0.0
+z = 0.5
+yaw_deg = 15
+[style]
+wall = 0.7
+light_spacing_m = 0
+[[corridor]]
+x0 = -1.0
+z0 = -1.0
+x1 = 1.0
+z1 = 30.0
+[[corridor]]
+x0 = -5
+z0 = 28
+x1 = 5
+z1 = 30
+)";
+
+TEST(WorldToml, ParsesTheIssueFormat) {
+  World w;
+  std::string err;
+  ASSERT_TRUE(parse_world(kGood, "good.toml", w, err).ok()) << err;
+  EXPECT_EQ(w.name, "test");
+  EXPECT_DOUBLE_EQ(w.start.z_m, 0.5);
+  EXPECT_DOUBLE_EQ(w.start.yaw_deg, 15.0);
+  ASSERT_EQ(w.corridors.size(), 2u);
+  EXPECT_DOUBLE_EQ(w.corridors[0].z1, 30.0);
+  EXPECT_DOUBLE_EQ(w.corridors[1].x0, -5.0);  // integers are accepted as numbers
+  EXPECT_EQ(w.corridors[1].line, 14);
+  EXPECT_DOUBLE_EQ(w.style.wall, 0.7);
+  EXPECT_DOUBLE_EQ(w.style.light_spacing_m, 0.0);
+  EXPECT_DOUBLE_EQ(w.style.floor, WorldStyle{}.floor);  // defaults kept
+}
+
+TEST(WorldToml, EveryShippedWorldLoads) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(LRNAV_SOURCE_DIR) + "/worlds")) {
+    if (e.path().extension() != ".toml") continue;
+    World w;
+    std::string err;
+    EXPECT_TRUE(load_world_file(e.path().string(), w, err).ok()) << err;
+    EXPECT_FALSE(w.corridors.empty()) << e.path();
+    ++n;
+  }
+  EXPECT_GE(n, 5) << "issue #4 asks for at least five world files besides the built-in one";
+}
+
+TEST(WorldToml, BuiltInWorldIsValid) {
+  const World w = default_world();
+  int line = -1;
+  std::string reason;
+  EXPECT_TRUE(validate_world(w, line, reason)) << reason;
+  EXPECT_GE(w.corridors.size(), 6u);
+}
+
+struct Bad {
+  const char* text;
+  int line;
+  const char* reason;  // a substring of the message
+};
+
+class WorldTomlBad : public ::testing::TestWithParam<Bad> {};
+
+TEST_P(WorldTomlBad, RejectedWithLineAndReason) {
+  const Bad& b = GetParam();
+  World w;
+  std::string err;
+  const Status s = parse_world(b.text, "bad.toml", w, err);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.code, Errc::invalid_argument);
+  const std::string want = "bad.toml:" + std::to_string(b.line) + ": ";
+  EXPECT_EQ(err.rfind(want, 0), 0u) << "message '" << err << "' should start with '" << want << "'";
+  EXPECT_NE(err.find(b.reason), std::string::npos) << "message '" << err << "' should say '" << b.reason << "'";
+}
+
+#define CORRIDOR "[[corridor]]\nx0 = -1.0\nz0 = -1.0\nx1 = 1.0\nz1 = 30.0\n"
+#define ROBOT "[robot]\nx = 0.0\nz = 0.0\n"
+
+INSTANTIATE_TEST_SUITE_P(
+    Kinds, WorldTomlBad,
+    ::testing::Values(
+        Bad{"colour = 3\n" ROBOT CORRIDOR, 1, "unknown key 'colour'"},
+        Bad{ROBOT "yaw = 3\n" CORRIDOR, 4, "unknown key 'yaw' in [robot]"},
+        Bad{ROBOT CORRIDOR "width = 2\n", 9, "unknown key 'width' in [[corridor]]"},
+        Bad{ROBOT CORRIDOR "[style]\nbrightness = 1\n", 10, "unknown key 'brightness' in [style]"},
+        Bad{ROBOT "[[corridor]]\nx0 = \"left\"\nz0 = -1.0\nx1 = 1.0\nz1 = 30.0\n", 5, "must be a number, not a string"},
+        Bad{"[robot]\nx = 0.0\nz = true\n" CORRIDOR, 3, "'z' in [robot] must be a number, not a boolean"},
+        Bad{ROBOT CORRIDOR "[style]\nwall = [1, 2]\n", 10, "must be a number, not an array"},
+        Bad{ROBOT "[[corridor]]\nx0 = -1.0\nz0 = -1.0\nx1 = 1.0\n", 4, "missing key 'z1'"},
+        Bad{"[robot]\nx = 0.0\n" CORRIDOR, 1, "missing key 'z' in [robot]"},
+        Bad{CORRIDOR, 1, "missing [robot]"},
+        Bad{ROBOT, 1, "no [[corridor]]"},
+        Bad{ROBOT CORRIDOR "[[corridor]]\nx0 = 3.0\nz0 = 0.0\nx1 = 3.0\nz1 = 5.0\n", 9, "degenerate corridor: x1"},
+        Bad{ROBOT CORRIDOR "[[corridor]]\nx0 = 0.0\nz0 = 5.0\nx1 = 3.0\nz1 = 2.0\n", 9, "degenerate corridor: z1"},
+        Bad{ROBOT CORRIDOR "[[corridor]]\nx0 = 0.0\nz0 = 5.0\nx1 = 0.5\nz1 = 12.0\n", 9, "only 0.5 m wide"},
+        Bad{"[robot]\nx = 4.0\nz = 0.0\n" CORRIDOR, 1, "robot not on the floor"},
+        Bad{"\n[robot]\nx = 0.9\nz = 0.0\n" CORRIDOR, 2, "robot footprint"},
+        Bad{ROBOT CORRIDOR "[style]\nfloor = 1.5\n", 9, "style floor must be a reflectance"},
+        Bad{ROBOT CORRIDOR "[style]\nceiling_height_m = 1.0\n", 9, "ceiling_height_m must be in"},
+        Bad{ROBOT CORRIDOR "[robot]\nx = 1.0\n", 9, "cannot redefine"},  // toml++'s own message, with the line
+        Bad{ROBOT CORRIDOR "x0 = \n", 9, "expected"},        // TOML syntax error
+        Bad{ROBOT CORRIDOR "[[obstacle]]\nx0 = 0\n", 9, "not supported"},
+        Bad{"robot = 5\n" CORRIDOR, 1, "'robot' must be a table"},
+        Bad{"corridor = 3\n" ROBOT, 1, "must be an array of tables"}));
+
+TEST(WorldToml, UnreadableFileIsAnIoError) {
+  World w;
+  std::string err;
+  const Status s = load_world_file("/nonexistent/world.toml", w, err);
+  EXPECT_EQ(s.code, Errc::io);
+  EXPECT_NE(err.find("/nonexistent/world.toml"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace lrnav::sim
