@@ -27,6 +27,8 @@ const char* state_name(State s) {
     case State::follow: return "follow";
     case State::approach: return "approach";
     case State::stop_at_end: return "stop_at_end";
+    case State::side_stop: return "side_stop";
+    case State::side_advance: return "side_advance";
     case State::probe_first: return "probe_first";
     case State::probe_second: return "probe_second";
     case State::scan: return "scan";
@@ -61,6 +63,11 @@ const char* reason_name(Reason r) {
     case Reason::stalled: return "stalled";
     case Reason::recovered_stop: return "recovered_stop";
     case Reason::backed_off: return "backed_off";
+    case Reason::probe_point: return "probe_point";
+    case Reason::side_known: return "side_known";
+    case Reason::go_straight: return "go_straight";
+    case Reason::at_opening_centre: return "at_opening_centre";
+    case Reason::side_closed: return "side_closed";
   }
   return "unknown";
 }
@@ -92,6 +99,12 @@ Status validate(const ExplorerConfig& c, const char** why) {
   else if (!in(c.probe_sample_s, 0.0f, 10.0f)) w = "probe_sample_s must be 0..10";
   else if (!in(c.open_fraction, 0.0f, 1.0f)) w = "open_fraction must be 0..1";
   else if (!in(c.open_min_gain_bits, 0.0f, 8.0f)) w = "open_min_gain_bits must be 0..8";
+  else if (!in(c.side_probe_interval_m, 0.0f, 100.0f)) w = "side_probe_interval_m must be 0..100";
+  else if (!in(c.side_probe_min_end_m, 0.0f, 100.0f)) w = "side_probe_min_end_m must be 0..100";
+  else if (!in(c.side_open_drop_bits, 0.0f, 8.0f)) w = "side_open_drop_bits must be 0..8";
+  else if (!in(c.side_advance_m, 0.0f, 5.0f)) w = "side_advance_m must be 0..5";
+  else if (!in(c.side_memory_radius_m, 0.0f, 5.0f)) w = "side_memory_radius_m must be 0..5";
+  else if (!in(c.heading_snap_gain, 0.0f, 1.0f)) w = "heading_snap_gain must be 0..1";
   else if (!in(c.turn_tolerance_deg, 0.1f, 30.0f)) w = "turn_tolerance_deg must be 0.1..30";
   else if (!in(c.turn_gain, 0.1f, 20.0f)) w = "turn_gain must be 0.1..20";
   else if (!in(c.min_turn_dps, 0.0f, c.max_turn_dps)) w = "min_turn_dps must be 0..max_turn_dps";
@@ -136,6 +149,13 @@ void Explorer::reset(int64_t t_us) {
   next_left_first_ = cfg_.probe_left_first;
   ring_head_ = ring_count_ = 0;
   scan_n_ = 0;
+  est_x_ = est_y_ = theta_off_ = 0.0;
+  have_theta_ = false;
+  travelled_ = 0.0;
+  mid_probe_ = known_side_ = false;
+  n_places_ = 0;
+  place_ = decided_place_ = -1;
+  rng_ = 0x9e3779b9u;
 }
 
 float Explorer::scan_entropy(int i) const {
@@ -169,7 +189,14 @@ void Explorer::enter(State s, Reason r, int64_t t_us) {
   stall_since_us_ = -1;
   if (s == State::follow) {
     last_valid_us_ = t_us;      // the invalid-perception timer restarts in a new corridor
-    corridor_fresh_ = true;     // the next settled sample restarts the corridor entropy
+    travelled_ = 0.0;
+    const bool same_corridor = r == Reason::go_straight || r == Reason::side_closed;
+    if (!same_corridor) {
+      corridor_fresh_ = true;   // the next settled sample restarts the corridor entropy
+      decided_place_ = -1;
+    }
+    mid_probe_ = false;
+    known_side_ = false;
   }
   if (s == State::recover) ++stats_.recoveries;
 }
@@ -237,7 +264,8 @@ Command Explorer::limit(Command c, float dt) {
 Command Explorer::follow(const Input& in) {
   const Percept& p = in.percept;
   const int64_t t = in.t_us;
-  const bool settling = elapsed_s(t) < cfg_.follow_settle_s;
+  const bool same_corridor = last_reason_ == Reason::go_straight || last_reason_ == Reason::side_closed;
+  const bool settling = elapsed_s(t) < (same_corridor ? 0.3f * cfg_.follow_settle_s : cfg_.follow_settle_s);
   const bool usable = p.valid && p.heading_valid;
   if (!usable) {
     const float inv = static_cast<float>(static_cast<double>(t - last_valid_us_) * 1e-6);
@@ -285,6 +313,7 @@ Command Explorer::follow(const Input& in) {
       }
     }
   }
+  if (!settling && side_probe_point(in)) return {};
   float target_deg = 0.0f;
   if (p.lateral_valid)
     target_deg = -clampf(cfg_.lateral_gain * p.lateral_m / kDeg, -cfg_.max_lateral_heading_deg,
@@ -303,6 +332,10 @@ Command Explorer::follow(const Input& in) {
 
 void Explorer::finish_probe_side(const Input& in) {
   const float h = sample_n_ > 0 ? sample_sum_ / static_cast<float>(sample_n_) : in.percept.entropy;
+  if (mid_probe_) {
+    finish_side_probe(in, h);
+    return;
+  }
   const double side = left_first_ ? 1.0 : -1.0;  // CCW sign of the first side
   if (state_ == State::probe_first) {
     h_first_ = h;
@@ -426,6 +459,159 @@ void Explorer::finish_scan(const Input& in) {
   turn_to_cw(best_cw, Reason::scan_best_entropy);
 }
 
+int Explorer::dir_index(double theta) const {
+  const long k = std::lround(theta / (kPi / 2.0));
+  return static_cast<int>(((k % 4) + 4) % 4);
+}
+
+void Explorer::update_pose(const Input& in) {
+  const double dx = in.odom.x_m - odo_x_, dy = in.odom.y_m - odo_y_;
+  odo_x_ = in.odom.x_m;
+  odo_y_ = in.odom.y_m;
+  if (!have_theta_) return;  // first step: nothing to integrate
+  double ds = std::sqrt(dx * dx + dy * dy);
+  if (!std::isfinite(ds) || ds > 1.0) ds = 0.0;  // odometry reset or garbage
+  if (in.odom.v_mps < 0.0f) ds = -ds;
+  const double th = pose_theta();
+  est_x_ += ds * std::cos(th);
+  est_y_ += ds * std::sin(th);
+  const Percept& p = in.percept;
+  if (state_ == State::follow) {
+    travelled_ += std::fabs(ds);
+    // Corridors meet at right angles: pull the odometric heading onto the nearest axis.
+    if (p.valid && p.heading_valid && std::fabs(p.heading_deg) < 10.0f &&
+        elapsed_s(in.t_us) >= cfg_.follow_settle_s) {
+      const double axis = th + static_cast<double>(p.heading_deg * kDeg);
+      const double nearest = std::round(axis / (kPi / 2.0)) * (kPi / 2.0);
+      theta_off_ = wrap_pi(theta_off_ + static_cast<double>(cfg_.heading_snap_gain) * wrap_pi(nearest - axis));
+    }
+  }
+}
+
+int Explorer::find_place(double x, double y, double radius, bool with_open) const {
+  int best = -1;
+  double best_d = radius * radius;
+  for (int i = 0; i < n_places_; ++i) {
+    const Place& pl = places_[static_cast<size_t>(i)];
+    if (with_open && pl.open == 0) continue;
+    const double dx = x - pl.x, dy = y - pl.y, d = dx * dx + dy * dy;
+    if (d <= best_d) { best_d = d; best = i; }
+  }
+  return best;
+}
+
+// Least-taken direction among straight on and the open sides (never back); ties at random.
+int Explorer::choose_direction(const Place& pl, int fwd) {
+  int best[3];
+  int nb = 0;
+  int best_count = 1 << 30;
+  const int cand[3] = {fwd, (fwd + 1) % 4, (fwd + 3) % 4};
+  for (int i = 0; i < 3; ++i) {
+    const int d = cand[i];
+    if (i > 0 && (pl.open & (1u << d)) == 0) continue;
+    const int c = pl.taken[static_cast<size_t>(d)];
+    if (c < best_count) { best_count = c; nb = 0; }
+    if (c == best_count) best[nb++] = d;
+  }
+  rng_ = rng_ * 1664525u + 1013904223u;
+  return best[(rng_ >> 16) % static_cast<uint32_t>(nb)];
+}
+
+void Explorer::decide_at_place(int k, const Input& in) {
+  Place& pl = places_[static_cast<size_t>(k)];
+  decided_place_ = k;
+  const int fwd = dir_index(pose_theta());
+  const int d = choose_direction(pl, fwd);
+  ++pl.taken[static_cast<size_t>(d)];
+  if (d == fwd) return;
+  ++stats_.memory_hits;
+  place_ = k;
+  mid_probe_ = true;
+  known_side_ = true;
+  left_first_ = d == (fwd + 1) % 4;
+  start_turn(State::probe_first, left_first_ ? kPi / 2.0 : -kPi / 2.0, Reason::side_known, in.t_us);
+}
+
+bool Explorer::side_probe_point(const Input& in) {
+  const Percept& p = in.percept;
+  if (cfg_.side_probe_interval_m <= 0.0f) return false;
+  if (p.distance_valid && p.distance_m < cfg_.side_probe_min_end_m) return false;
+  // A remembered opening at this spot: decide without probing.
+  const int k = find_place(est_x_, est_y_, 0.3, true);
+  if (k >= 0 && k != decided_place_) {
+    decide_at_place(k, in);
+    return state_ != State::follow;
+  }
+  if (travelled_ < static_cast<double>(cfg_.side_probe_interval_m)) return false;
+  travelled_ = 0.0;
+  if (find_place(est_x_, est_y_, static_cast<double>(cfg_.side_memory_radius_m), false) >= 0) {
+    ++stats_.memory_hits;  // probed here before
+    return false;
+  }
+  int slot = n_places_;
+  if (slot >= kSidePlaces) return false;  // memory full: no more probes
+  ++n_places_;
+  places_[static_cast<size_t>(slot)] = Place{static_cast<float>(est_x_), static_cast<float>(est_y_), 0, 0, {}};
+  place_ = slot;
+  ++stats_.side_probes;
+  enter(State::side_stop, Reason::probe_point, in.t_us);
+  return true;
+}
+
+void Explorer::finish_side_probe(const Input& in, float h) {
+  const double side = left_first_ ? 1.0 : -1.0;
+  const bool open = h >= h_axis_ - cfg_.side_open_drop_bits;
+  Place& pl = places_[static_cast<size_t>(place_)];
+  const int facing = dir_index(pose_theta());
+  if (known_side_) {  // verifying a remembered opening
+    if (open) {
+      ++stats_.side_turns;
+      enter(State::follow, Reason::first_side_open, in.t_us);
+    } else {
+      pl.open = static_cast<uint8_t>(pl.open & ~(1u << facing));
+      start_turn(State::turn, -side * kPi / 2.0, Reason::side_closed, in.t_us);
+    }
+    return;
+  }
+  pl.probed = static_cast<uint8_t>(pl.probed | (1u << facing));
+  if (open) pl.open = static_cast<uint8_t>(pl.open | (1u << facing));
+  if (state_ == State::probe_first) {
+    first_open_ = open;
+    start_turn(State::probe_second, -side * kPi, open ? Reason::first_side_open : Reason::first_side_closed, in.t_us);
+    return;
+  }
+  // Both sides known. The opening's centre lies about side_advance_m further on: remember it
+  // there (revisits decide at the centre), and this point as closed.
+  const int fwd = (facing + (left_first_ ? 1 : 3)) % 4;  // facing the second side
+  if (pl.open != 0) {
+    if (n_places_ < kSidePlaces) {
+      const double ax = static_cast<double>(fwd) * kPi / 2.0;  // in the snapped frame
+      Place c = pl;
+      c.x = static_cast<float>(static_cast<double>(pl.x) + cfg_.side_advance_m * std::cos(ax));
+      c.y = static_cast<float>(static_cast<double>(pl.y) + cfg_.side_advance_m * std::sin(ax));
+      c.taken = {};
+      pl.open = 0;
+      const int ck = n_places_++;
+      places_[static_cast<size_t>(ck)] = c;
+      decided_place_ = ck;
+      const int d = choose_direction(c, fwd);
+      ++places_[static_cast<size_t>(ck)].taken[static_cast<size_t>(d)];
+      if (d != fwd) {
+        ++stats_.side_turns;
+        advance_sign_ = d == (fwd + 1) % 4 ? 1.0 : -1.0;
+        advance_phase_ = 0;
+        back_x_ = in.odom.x_m;
+        back_y_ = in.odom.y_m;
+        approach_m_ = static_cast<double>(cfg_.side_advance_m);
+        // Rotate back to the axis first: from the second side that is +-pi/2.
+        start_turn(State::side_advance, side * kPi / 2.0, Reason::second_side_open, in.t_us);
+        return;
+      }
+    }
+  }
+  start_turn(State::turn, side * kPi / 2.0, Reason::go_straight, in.t_us);
+}
+
 Command Explorer::step(const Input& in) {
   const int64_t t = in.t_us;
   float dt = last_t_us_ < 0 ? 0.0f : static_cast<float>(static_cast<double>(t - last_t_us_) * 1e-6);
@@ -433,8 +619,9 @@ Command Explorer::step(const Input& in) {
   last_t_us_ = t;
   const double dtheta = have_theta_ ? wrap_pi(in.odom.theta_rad - theta_) : 0.0;
   theta_ = in.odom.theta_rad;
-  have_theta_ = true;
   turned_ += dtheta;  // CCW radians since the current turn or scan began
+  update_pose(in);
+  have_theta_ = true;
   const Percept& p = in.percept;
   if (p.valid && p.heading_valid) last_valid_us_ = t;
 
@@ -492,6 +679,43 @@ Command Explorer::step(const Input& in) {
       }
       break;
     }
+    case State::side_stop: {
+      if (p.valid) { sample_sum_ += p.entropy; ++sample_n_; }
+      const float e = elapsed_s(t);
+      const bool still = std::fabs(in.odom.v_mps) < cfg_.stopped_speed_mps &&
+                         std::fabs(in.odom.w_radps) < 3.0f * kDeg && std::fabs(cmd_.v_mps) < 1e-3f;
+      if ((still && e >= 0.3f) || e > cfg_.stop_timeout_s) {
+        h_axis_ = sample_n_ > 0 ? sample_sum_ / static_cast<float>(sample_n_) : p.entropy;
+        mid_probe_ = true;
+        known_side_ = false;
+        left_first_ = next_left_first_;
+        next_left_first_ = !next_left_first_;
+        start_turn(State::probe_first, left_first_ ? kPi / 2.0 : -kPi / 2.0, Reason::stopped, t);
+      }
+      break;
+    }
+    case State::side_advance: {
+      if (advance_phase_ == 0) {
+        const double rem = turn_goal_ - turned_;
+        if (std::fabs(rem) < static_cast<double>(cfg_.turn_tolerance_deg * kDeg)) {
+          advance_phase_ = 1;
+          back_x_ = in.odom.x_m;
+          back_y_ = in.odom.y_m;
+        } else {
+          c = rotate(rem, cfg_.max_turn_dps);
+        }
+      } else {
+        const double dx = in.odom.x_m - back_x_, dy = in.odom.y_m - back_y_;
+        if (std::sqrt(dx * dx + dy * dy) >= approach_m_) {
+          start_turn(State::turn, advance_sign_ * kPi / 2.0, Reason::at_opening_centre, t);
+          break;
+        }
+        c.v_mps = cfg_.approach_speed_mps;
+        if (p.valid && p.heading_valid) c.w_radps = cfg_.heading_gain * p.heading_deg * kDeg;
+      }
+      if (elapsed_s(t) > cfg_.turn_timeout_s + cfg_.stop_timeout_s) enter(State::recover, Reason::turn_timeout, t);
+      break;
+    }
     case State::probe_first:
     case State::probe_second: {
       if (!sampling_) {
@@ -537,7 +761,8 @@ Command Explorer::step(const Input& in) {
     case State::turn_around: {
       const double rem = turn_goal_ - turned_;
       if (std::fabs(rem) < static_cast<double>(cfg_.turn_tolerance_deg * kDeg)) {
-        enter(State::follow, Reason::turn_done, t);
+        const bool back_to_axis = last_reason_ == Reason::go_straight || last_reason_ == Reason::side_closed;
+        enter(State::follow, back_to_axis ? last_reason_ : Reason::turn_done, t);
       } else if (elapsed_s(t) > cfg_.turn_timeout_s) {
         enter(State::recover, Reason::turn_timeout, t);
       } else {
@@ -579,7 +804,8 @@ Command Explorer::step(const Input& in) {
   // Stall: commanded forward motion the base does not make, or the base reports a stall.
   const bool moving_state = state_ == State::follow || state_ == State::approach || state_ == State::turn ||
                             state_ == State::turn_around || state_ == State::probe_first ||
-                            state_ == State::probe_second || state_ == State::scan;
+                            state_ == State::probe_second || state_ == State::scan ||
+                            state_ == State::side_advance;
   if (moving_state && !in.motion_inhibited) {
     const bool no_motion = cmd_.v_mps >= 0.1f && std::fabs(in.odom.v_mps) < cfg_.stall_speed_mps;
     if (in.base_stalled || no_motion) {
@@ -594,11 +820,13 @@ Command Explorer::step(const Input& in) {
       stall_since_us_ = -1;
     }
   }
-  if (state_ == State::stop_at_end && last_reason_ != Reason::none && state_t0_us_ == t) {
+  if ((state_ == State::stop_at_end || state_ == State::side_stop) && state_t0_us_ == t) {
     sample_sum_ = 0.0f;  // entering the stop: start sampling the end wall
     sample_n_ = 0;
   }
-  if (state_ == State::recover || state_ == State::stop_at_end || state_ == State::startup) c = {};
+  if (state_ == State::recover || state_ == State::stop_at_end || state_ == State::side_stop ||
+      state_ == State::startup)
+    c = {};
   cmd_ = limit(c, dt);
   return cmd_;
 }

@@ -29,6 +29,8 @@ enum class State : uint8_t {
   follow,         // driving down the corridor
   approach,       // end detected: creeping on to the turn point (turn_distance_m)
   stop_at_end,    // braking at the end of the corridor
+  side_stop,      // braking at a side-probe point in the middle of a corridor
+  side_advance,   // an opening was found: creeping on to its estimated centre
   probe_first,    // turning 90 deg to the first side and sampling its entropy
   probe_second,   // turning to the other side (180 deg) and sampling
   scan,           // a full clockwise turn recording entropy per angle
@@ -37,7 +39,7 @@ enum class State : uint8_t {
   recover,        // stopped after a fault (wall ahead, too close, perception lost, stall)
   back_off,       // reversing a short way after a stall
 };
-inline constexpr int kStateCount = 11;
+inline constexpr int kStateCount = 13;
 const char* state_name(State s);
 
 enum class Reason : uint8_t {
@@ -62,6 +64,11 @@ enum class Reason : uint8_t {
   stalled,               // commanded motion but the base did not move (or reported a stall)
   recovered_stop,        // recover: stopped: scan for the corridor
   backed_off,            // back_off: reversed far enough: scan
+  probe_point,           // follow: a side-probe point (side_probe_interval_m travelled)
+  side_known,            // follow: a remembered opening here is taken without probing
+  go_straight,           // side probe: no opening taken: back to the corridor axis
+  at_opening_centre,     // side_advance: reached the estimated centre of the opening
+  side_closed,           // turn (remembered opening): verified closed: back to the axis
 };
 const char* reason_name(Reason r);
 
@@ -109,9 +116,9 @@ using ClassifyFn = bool (*)(void* ctx, const float* entropy, int n, float step_d
 struct ExplorerConfig {
   // Limits (the command is always clamped to these).
   float max_speed_mps = 0.40f;
-  float max_turn_dps = 45.0f;
+  float max_turn_dps = 90.0f;
   float accel_mps2 = 0.5f;            // command slew limit
-  float turn_accel_dps2 = 120.0f;
+  float turn_accel_dps2 = 300.0f;
   // Follow.
   float heading_gain = 1.5f;          // w [rad/s] per rad of heading error
   float lateral_gain = 0.6f;          // rad of target heading per m of lateral offset
@@ -133,14 +140,22 @@ struct ExplorerConfig {
   // Stop and probe.
   float stopped_speed_mps = 0.02f;
   float stop_timeout_s = 2.0f;
-  float probe_sample_s = 0.5f;        // entropy sampling time at each probe angle
-  float open_fraction = 0.5f;         // open: H >= H_wall + f * (H_corridor - H_wall)
+  float probe_sample_s = 0.3f;        // entropy sampling time at each probe angle
+  float open_fraction = 0.6f;         // open: H >= H_wall + f * (H_corridor - H_wall)
   float open_min_gain_bits = 0.25f;   // ... and H - H_wall at least this
   bool probe_left_first = true;       // order of the first junction; alternates afterwards
   bool scan_at_junction = false;      // full 360 scan at each end (needs classify to pay off)
+  // Side probes in the middle of corridors (an extension of section 8.3: the dissertation's
+  // robot only turns at ends, so it never takes a side corridor it passes). 0 = off.
+  float side_probe_interval_m = 1.0f;
+  float side_probe_min_end_m = 3.0f;  // no side probe when the end is closer than this
+  float side_open_drop_bits = 0.4f;   // side open: H >= H(along the corridor) - this
+  float side_advance_m = 0.5f;        // from the first open probe to the opening's centre
+  float side_memory_radius_m = 0.5f;  // a probe point this close to a remembered one is known
+  float heading_snap_gain = 0.05f;    // odometric heading pulled onto the corridor axes per frame
   // Turns.
   float turn_tolerance_deg = 3.0f;
-  float turn_gain = 2.5f;             // w per rad of remaining angle
+  float turn_gain = 3.0f;             // w per rad of remaining angle
   float min_turn_dps = 8.0f;
   float turn_timeout_s = 12.0f;
   // Scan and recovery.
@@ -177,10 +192,14 @@ struct ExplorerStats {
   uint32_t dead_ends = 0;
   uint32_t recoveries = 0;
   uint32_t scans = 0;
+  uint32_t side_probes = 0;          // probes in the middle of corridors
+  uint32_t side_turns = 0;           // side corridors taken from the middle of a corridor
+  uint32_t memory_hits = 0;          // probe points answered from memory
   uint32_t state_entries[kStateCount] = {};
 };
 
 inline constexpr int kScanBins = 360;     // at 1 deg steps at most
+inline constexpr int kSidePlaces = 256;   // remembered side-probe points
 inline constexpr int kTransitionRing = 32;
 
 class Explorer {
@@ -203,12 +222,23 @@ class Explorer {
   // The last scan (for logs and tests): entropy per bin, clockwise from the scan start.
   [[nodiscard]] int scan_bins() const { return scan_n_; }
   [[nodiscard]] float scan_entropy(int i) const;
+  // Dead-reckoned pose with the heading snapped to the corridor axes (metres, radians CCW).
+  [[nodiscard]] double pose_x() const { return est_x_; }
+  [[nodiscard]] double pose_y() const { return est_y_; }
+  [[nodiscard]] double pose_theta() const { return theta_ + theta_off_; }
+  [[nodiscard]] int side_places() const { return n_places_; }
   // Entropy references used by the probe decision.
   [[nodiscard]] float corridor_entropy() const { return h_corridor_; }
   [[nodiscard]] float wall_entropy() const { return h_wall_; }
   [[nodiscard]] float probe_entropy(int side) const { return side == 0 ? h_first_ : h_second_; }
 
  private:
+  struct Place {
+    float x = 0.0f, y = 0.0f;
+    uint8_t open = 0;          // bit per absolute direction (0..3, pi/2 steps CCW)
+    uint8_t probed = 0;        // directions probed
+    std::array<uint8_t, 4> taken{};
+  };
   void enter(State s, Reason r, int64_t t_us);
   Command follow(const Input& in);
   [[nodiscard]] Command rotate(double remaining_ccw_rad, float max_dps) const;
@@ -220,6 +250,13 @@ class Explorer {
   [[nodiscard]] bool side_open(float h) const;
   [[nodiscard]] float elapsed_s(int64_t t_us) const;
   Command limit(Command c, float dt);
+  void update_pose(const Input& in);
+  [[nodiscard]] int dir_index(double theta) const;
+  int find_place(double x, double y, double radius, bool with_open) const;
+  int choose_direction(const Place& pl, int fwd);
+  void decide_at_place(int k, const Input& in);
+  bool side_probe_point(const Input& in);
+  void finish_side_probe(const Input& in, float h);
 
   ExplorerConfig cfg_{};
   State state_ = State::startup;
@@ -255,6 +292,22 @@ class Explorer {
   float h_second_ = 0.0f;
   bool left_first_ = true;     // side probed first at this end
   bool next_left_first_ = true;
+
+  // Dead reckoning and the side-probe memory.
+  double est_x_ = 0.0, est_y_ = 0.0, theta_off_ = 0.0;
+  double odo_x_ = 0.0, odo_y_ = 0.0;
+  double travelled_ = 0.0;     // along the corridor since the last probe point or turn
+  bool mid_probe_ = false;     // the probe states serve a side probe (not an end)
+  float h_axis_ = 0.0f;        // entropy facing along the corridor at the probe point
+  int place_ = -1;             // memory entry of the current probe point
+  double advance_sign_ = 0.0;  // side being approached in side_advance (+1 left, -1 right)
+  int advance_phase_ = 0;      // side_advance: 0 rotate back to the axis, 1 creep
+  bool known_side_ = false;    // probe_first verifies a remembered opening
+  bool first_open_ = false;
+  int decided_place_ = -1;     // place decided on this pass (not decided again)
+  std::array<Place, kSidePlaces> places_{};
+  int n_places_ = 0;
+  uint32_t rng_ = 0x9e3779b9u;
 
   // Scan.
   int scan_n_ = 0;

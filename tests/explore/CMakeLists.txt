@@ -2,3 +2,11 @@
 lrnav_add_gtest(lrnav_explore_tests
   SOURCES test_scheduler.cpp test_explorer.cpp
   LIBS lrnav_core lrnav_test_paths)
+
+# Closed loop with the simulator (drivers/sim) when it is in the build.
+if(TARGET lrnav_drv_sim)
+  add_library(lrnav_explore_simloop STATIC sim_loop.cpp)
+  target_link_libraries(lrnav_explore_simloop PUBLIC lrnav_firmware lrnav_drv_sim PRIVATE lrnav_warnings)
+  add_executable(explore_loop explore_loop_main.cpp)
+  target_link_libraries(explore_loop PRIVATE lrnav_explore_simloop lrnav_warnings)
+endif()

@@ -1,0 +1,146 @@
+// SPDX-License-Identifier: MIT
+#include "tests/explore/sim_loop.h"
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "core/histogram.h"
+#include "drivers/sim/render.h"
+#include "drivers/sim/score.h"
+#include "drivers/sim/sim_camera.h"
+#include "hal/clock.h"
+#include "hal/log.h"
+
+namespace lrnav::test {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+double wrap180(double a) {
+  a = std::fmod(a + 180.0, 360.0);
+  if (a < 0) a += 360.0;
+  return a - 180.0;
+}
+
+class StderrLog final : public hal::Log {
+ public:
+  void write(hal::LogLevel, const char* component, const char* message) override {
+    std::fprintf(stderr, "[%s] %s\n", component, message);
+  }
+};
+}  // namespace
+
+TruthPerception::TruthPerception(const sim::SimBase& base, const sim::WallMap& map, uint64_t seed)
+    : base_(base), map_(map), rng_(seed * 2654435761u + 1) {}
+
+double TruthPerception::gauss() {
+  auto u = [&] {
+    rng_ ^= rng_ << 13; rng_ ^= rng_ >> 7; rng_ ^= rng_ << 17;
+    return (static_cast<double>(rng_ >> 11) + 0.5) / 9007199254740992.0;
+  };
+  const double a = u(), b = u();
+  return std::sqrt(-2.0 * std::log(a)) * std::cos(2.0 * kPi * b);
+}
+
+fw::PerceptionSample TruthPerception::process(const NavFrame& frame, int64_t, float) {
+  fw::PerceptionSample s;
+  Histogram<256> hist;
+  for (uint8_t v : frame.px) hist.add(v);
+  s.entropy = entropy_bits(hist);
+  s.valid = true;
+  const sim::Pose& p = base_.truth();
+  const double axis = std::round(p.yaw_deg / 90.0) * 90.0;
+  const double heading = wrap180(p.yaw_deg - axis);
+  if (std::fabs(heading) > max_heading_deg) return s;  // valid frame, no corridor estimate
+  s.heading_valid = true;
+  s.heading_deg = static_cast<float>(heading + heading_sigma_deg * gauss());
+  s.heading_raw_deg = s.heading_deg;
+  const double yaw = p.yaw_deg * kPi / 180.0, ax = axis * kPi / 180.0;
+  const double cx = p.x_m + 0.15 * std::sin(yaw), cz = p.z_m + 0.15 * std::cos(yaw);
+  const sim::RayHit hit = map_.cast(static_cast<float>(cx), static_cast<float>(cz),
+                                    static_cast<float>(std::sin(ax)), static_cast<float>(std::cos(ax)));
+  if (hit.segment >= 0) {
+    s.distance_valid = true;
+    s.distance_m = static_cast<float>(hit.t * (1.0 + distance_sigma * gauss()));
+  }
+  if (lateral) {
+    // Right of the axis is (cos ax, -sin ax) in (x, z).
+    const sim::RayHit r = map_.cast(static_cast<float>(p.x_m), static_cast<float>(p.z_m),
+                                    static_cast<float>(std::cos(ax)), static_cast<float>(-std::sin(ax)));
+    const sim::RayHit l = map_.cast(static_cast<float>(p.x_m), static_cast<float>(p.z_m),
+                                    static_cast<float>(-std::cos(ax)), static_cast<float>(std::sin(ax)));
+    if (r.segment >= 0 && l.segment >= 0 && r.t + l.t < 4.0f) {
+      s.lateral_valid = true;
+      s.width_m = r.t + l.t;
+      s.lateral_m = 0.5f * (l.t - r.t);
+    }
+  }
+  return s;
+}
+
+LoopResult run_loop(const sim::World& world, const LoopOptions& opt) {
+  LoopResult res;
+  sim::WallMap map;
+  map.build(world.corridors);
+  sim::BaseParams bp;
+  bp.seed = opt.seed;
+  sim::SimBase base(map, world.start, bp);
+  sim::Renderer renderer;
+  sim::RenderOptions ro;
+  ro.seed = opt.seed;
+  renderer.init(world, map, sim::CameraModel{}, ro);
+  hal::ManualClock clock;
+  clock.set_us(1'000'000);
+  sim::SimCamera camera(renderer, base, clock, 30.0);
+  std::unique_ptr<fw::PerceptionStage> stage;
+  if (opt.truth_perception) {
+    auto t = std::make_unique<TruthPerception>(base, map, opt.seed);
+    t->lateral = opt.lateral;
+    stage = std::move(t);
+  } else if (Status s = fw::make_core_perception(stage); !s) {
+    res.error = "no production perception in this build";
+    return res;
+  }
+  hal::NullLog null_log;
+  StderrLog err_log;
+  hal::Log& log = opt.verbose ? static_cast<hal::Log&>(err_log) : static_cast<hal::Log&>(null_log);
+  fw::Controller ctl(camera, base, clock, log, *stage);
+  if (Status s = ctl.init(opt.controller); !s) {
+    res.error = "controller init failed";
+    return res;
+  }
+  if (Status s = ctl.start(); !s) {
+    res.error = "controller start failed";
+    return res;
+  }
+  sim::Scorer scorer;
+  scorer.init(map);
+  const int64_t t0 = clock.now_us();
+  const int64_t t_end = t0 + static_cast<int64_t>(opt.minutes * 60e6);
+  while (clock.now_us() < t_end) {
+    ctl.tick();
+    scorer.observe(base.footprint());
+    if (!ctl.telemetry().motion_allowed) ++res.gated_ticks;
+    const int64_t next = ctl.next_tick_us();
+    clock.sleep_until_us(next > clock.now_us() ? next : clock.now_us() + 1000);
+  }
+  ctl.stop();
+  const auto& st = ctl.explorer().stats();
+  res.sim_s = static_cast<double>(clock.now_us() - t0) * 1e-6;
+  res.coverage = scorer.coverage();
+  res.min_clearance_m = scorer.min_clearance_m();
+  res.distance_m = scorer.distance_m();
+  res.collisions = base.collisions();
+  res.corridors_visited = scorer.corridors_visited();
+  res.corridors = static_cast<int>(world.corridors.size());
+  res.ends = st.ends;
+  res.turns = st.turns;
+  res.dead_ends = st.dead_ends;
+  res.recoveries = st.recoveries;
+  res.scans = st.scans;
+  res.transitions = st.transitions;
+  return res;
+}
+
+}  // namespace lrnav::test
