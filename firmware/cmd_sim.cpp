@@ -1,8 +1,239 @@
 // SPDX-License-Identifier: MIT
+// lrnav sim: the whole controller (scheduler, perception, filter, explorer) in closed loop
+// with the simulated camera and base (issue #4 item 6).
+//
+//   lrnav sim [--world FILE] [--minutes M] [--seed N] [--log FILE] [--json] [--realtime]
+//
+// --log writes one CSV row per control tick:
+//   t_s,x_m,z_m,yaw_deg,v_mps,w_dps,state,heading_deg,distance_m,collision,
+//   heading_valid,distance_valid,clearance_m,coverage,cmd_v_mps,cmd_w_dps,faults
+// x_m, z_m, yaw_deg are the TRUE pose in world coordinates (docs/worlds.md: +x right of the
+// start heading, +z the start heading, yaw positive turning right); v_mps, w_dps the true
+// velocities (w positive turning right, like yaw); heading_deg, distance_m what perception
+// reported (filtered; empty when not valid); collision 1 while the footprint touches a wall;
+// cmd_w_dps the command sent to the base, also positive turning right.
+// Progress goes to stderr once per simulated minute; the summary to stdout at the end (one
+// JSON object with --json). Exit status 0, or 1 with --check when a target was missed
+// (a collision, clearance below 0.15 m or coverage below 80 %), 2 on bad input.
+#include <chrono>
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "drivers/sim/world_toml.h"
+#include "firmware/args.h"
 #include "firmware/commands.h"
+#include "firmware/sim_session.h"
 
 namespace lrnav::fw {
+namespace {
 
-int cmd_sim(int, char**) { return not_available("sim", 4); }
+constexpr double kPi = 3.14159265358979323846;
+
+class HostClock final : public hal::Clock {
+ public:
+  int64_t now_us() const override {
+    return std::chrono::duration_cast<std::chrono::microseconds>(
+               std::chrono::steady_clock::now().time_since_epoch()).count();
+  }
+  void sleep_until_us(int64_t t_us) override {
+    std::this_thread::sleep_until(std::chrono::steady_clock::time_point(std::chrono::microseconds(t_us)));
+  }
+};
+
+class StderrLog final : public hal::Log {
+ public:
+  void write(hal::LogLevel level, const char* component, const char* message) override {
+    if (static_cast<int>(level) > static_cast<int>(threshold)) return;
+    std::fprintf(stderr, "<%d>%s: %s\n", static_cast<int>(level), component, message);
+  }
+};
+
+// A log file that is closed on every path.
+struct File {
+  std::FILE* f = nullptr;
+  File() = default;
+  File(const File&) = delete;
+  File& operator=(const File&) = delete;
+  ~File() {
+    if (f) std::fclose(f);
+  }
+};
+
+void write_log_row(std::FILE* f, const SimSession& s) {
+  const sim::Pose& p = s.base().truth();
+  const Telemetry& t = s.controller().telemetry();
+  const PerceptionSample& ps = t.perception;
+  std::fprintf(f, "%.4f,%.4f,%.4f,%.3f,%.4f,%.3f,%s,", s.sim_seconds(), p.x_m, p.z_m, p.yaw_deg,
+               s.base().true_v_mps(), s.base().true_w_dps(), explore::state_name(t.state));
+  if (ps.heading_valid) std::fprintf(f, "%.3f", static_cast<double>(ps.heading_deg));
+  std::fputc(',', f);
+  if (ps.distance_valid) std::fprintf(f, "%.3f", static_cast<double>(ps.distance_m));
+  std::fprintf(f, ",%d,%d,%d,%.4f,%.4f,%.4f,%.3f,%u\n", s.base().in_contact() ? 1 : 0, ps.heading_valid ? 1 : 0,
+               ps.distance_valid ? 1 : 0, s.scorer().last_clearance_m(), s.scorer().coverage(),
+               static_cast<double>(t.cmd.v_mps), -static_cast<double>(t.cmd.w_radps) * 180.0 / kPi,
+               static_cast<unsigned>(t.faults));
+}
+
+// JSON string body: the world name is the only free text.
+std::string json_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      o += '\\';
+      o += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04x", static_cast<unsigned>(c));
+      o += b;
+    } else {
+      o += c;
+    }
+  }
+  return o;
+}
+
+void print_json(const SimSession& s, const SimSummary& m, uint64_t seed, double wall_s) {
+  const sched::Scheduler& sc = s.controller().scheduler();
+  const sched::TickStats& ts = sc.tick_stats();
+  std::printf("{\"world\":\"%s\",\"seed\":%" PRIu64 ",\"sim_minutes\":%.4f,\"wall_s\":%.3f,\"distance_m\":%.3f,"
+              "\"collisions\":%u,\"min_clearance_m\":%.4f,\"coverage\":%.4f,\"corridors_visited\":%d,"
+              "\"corridors\":%d,\"turns\":%u,\"dead_ends\":%u,\"ends\":%u,\"recoveries\":%u,\"scans\":%u,"
+              "\"transitions\":%u,\"frames\":%u,",
+              json_escape(s.world().name).c_str(), seed, m.sim_s / 60.0, wall_s, m.distance_m, m.collisions,
+              m.min_clearance_m, m.coverage, m.corridors_visited, m.corridors, m.turns, m.dead_ends, m.ends,
+              m.recoveries, m.scans, m.transitions, m.frames);
+  std::printf("\"cpu\":{\"tick_budget_us\":%u,\"ticks\":%u,\"tick_mean_us\":%.2f,\"tick_max_us\":%u,"
+              "\"tick_overruns\":%u,\"tasks\":[",
+              sc.tick_budget_us(), ts.ticks, static_cast<double>(ts.mean_us()), ts.max_us, ts.overruns);
+  for (int i = 0; i < sc.size(); ++i) {
+    const sched::TaskSpec& t = sc.task(i);
+    const sched::TaskStats& st = sc.stats(i);
+    std::printf("%s{\"name\":\"%s\",\"rate_hz\":%.2f,\"budget_us\":%u,\"count\":%u,\"min_us\":%u,"
+                "\"mean_us\":%.2f,\"max_us\":%u,\"overruns\":%u,\"slips\":%u,\"skips\":%u}",
+                i ? "," : "", t.name, static_cast<double>(t.rate_hz), t.budget_us, st.count, st.min_us,
+                static_cast<double>(st.mean_us()), st.max_us, st.overruns, st.slips, st.skips);
+  }
+  std::printf("]}}\n");
+}
+
+void print_text(const SimSession& s, const SimSummary& m, uint64_t seed, double wall_s) {
+  std::printf("lrnav sim: world %s, seed %" PRIu64 ", %.2f simulated minutes in %.1f s\n", s.world().name.c_str(),
+              seed, m.sim_s / 60.0, wall_s);
+  std::printf("  distance      %.1f m\n  collisions    %u\n  min clearance %.3f m\n  coverage      %.1f %%\n",
+              m.distance_m, m.collisions, m.min_clearance_m, 100.0 * m.coverage);
+  std::printf("  corridors     %d of %d visited\n  ends %u, turns %u, dead ends %u, recoveries %u, scans %u\n",
+              m.corridors_visited, m.corridors, m.ends, m.turns, m.dead_ends, m.recoveries, m.scans);
+  const sched::Scheduler& sc = s.controller().scheduler();
+  const sched::TickStats& ts = sc.tick_stats();
+  std::printf("  cpu per tick  mean %.1f us, max %u us, budget %u us, %u overruns in %u ticks\n",
+              static_cast<double>(ts.mean_us()), ts.max_us, sc.tick_budget_us(), ts.overruns, ts.ticks);
+  std::printf("  %-12s %8s %8s %9s %8s %8s %6s %6s %6s\n", "task", "rate_hz", "count", "mean_us", "max_us",
+              "budget", "over", "slips", "skips");
+  for (int i = 0; i < sc.size(); ++i) {
+    const sched::TaskSpec& t = sc.task(i);
+    const sched::TaskStats& st = sc.stats(i);
+    std::printf("  %-12s %8.1f %8u %9.1f %8u %8u %6u %6u %6u\n", t.name, static_cast<double>(t.rate_hz), st.count,
+                static_cast<double>(st.mean_us()), st.max_us, t.budget_us, st.overruns, st.slips, st.skips);
+  }
+}
+
+}  // namespace
+
+int cmd_sim(int argc, char** argv) {
+  Args a("sim", "[options]");
+  a.option("--world", "FILE", "world file (TOML, docs/worlds.md); default: the built-in floor plan");
+  a.option("--minutes", "M", "simulated minutes, fractions allowed", "5");
+  a.option("--seed", "N", "seed of the sensor noise and odometry drift", "1");
+  a.option("--log", "FILE", "CSV, one row per control tick (true pose, state, perception)");
+  a.flag("--json", "print the summary as one JSON object");
+  a.flag("--realtime", "pace the simulation to the wall clock (default: as fast as possible)");
+  a.flag("--check", "exit 1 unless no collision, clearance >= 0.15 m and coverage >= 80 %");
+  a.flag("--verbose", "log the controller's transitions to stderr");
+  a.flag("--quiet", "no progress on stderr");
+  if (!a.parse(argc, argv)) return a.help_requested() ? 0 : 2;
+  if (!a.positional().empty()) {
+    std::fprintf(stderr, "lrnav sim: unexpected argument '%s'\n", a.positional()[0].c_str());
+    return 2;
+  }
+  double minutes = 0.0;
+  long seed = 0;
+  if (!a.get_double("--minutes", 1e-3, 7 * 24 * 60.0, minutes) || !a.get_int("--seed", 0, 0x7fffffffL, seed)) return 2;
+
+  sim::World world = sim::default_world();
+  if (a.has("--world")) {
+    std::string err;
+    if (Status s = sim::load_world_file(a.value("--world"), world, err); !s) {
+      std::fprintf(stderr, "lrnav sim: %s\n", err.c_str());
+      return 2;
+    }
+  }
+  File log_file;
+  if (a.has("--log")) {
+    log_file.f = std::fopen(a.value("--log"), "w");
+    if (!log_file.f) {
+      std::fprintf(stderr, "lrnav sim: cannot write the log '%s'\n", a.value("--log"));
+      return 2;
+    }
+    std::fprintf(log_file.f, "t_s,x_m,z_m,yaw_deg,v_mps,w_dps,state,heading_deg,distance_m,collision,"
+                             "heading_valid,distance_valid,clearance_m,coverage,cmd_v_mps,cmd_w_dps,faults\n");
+  }
+  std::unique_ptr<PerceptionStage> perception;
+  if (Status s = make_core_perception(perception); !s) {
+    std::fprintf(stderr, "lrnav sim: the perception pipeline (core/perception.h) is not in this build: %s\n",
+                 errc_name(s.code));
+    return 2;
+  }
+
+  HostClock host;
+  StderrLog log;
+  log.threshold = a.has("--verbose") ? hal::LogLevel::info : hal::LogLevel::warning;
+  SimSessionOptions opt;
+  opt.seed = static_cast<uint64_t>(seed);
+  SimSession session(world, opt, host, log);
+  if (Status s = session.start(std::move(perception)); !s) {
+    std::fprintf(stderr, "lrnav sim: the controller did not start: %s\n", errc_name(s.code));
+    return 2;
+  }
+  const bool quiet = a.has("--quiet");
+  const bool realtime = a.has("--realtime");
+  const double total_s = minutes * 60.0;
+  const int64_t wall0 = host.now_us();
+  double next_progress_s = 60.0;
+  if (!quiet) std::fprintf(stderr, "lrnav sim: world %s, %.2f simulated minutes, seed %ld\n", world.name.c_str(), minutes, seed);
+  while (session.sim_seconds() < total_s) {
+    session.step();
+    if (log_file.f) write_log_row(log_file.f, session);
+    if (realtime) host.sleep_until_us(wall0 + static_cast<int64_t>(session.sim_seconds() * 1e6));
+    if (!quiet && session.sim_seconds() >= next_progress_s) {
+      const SimSummary m = session.summary();
+      std::fprintf(stderr, "  %6.1f/%.1f min  %7.1f m  coverage %5.1f %%  corridors %d/%d  collisions %u  %s\n",
+                   m.sim_s / 60.0, minutes, m.distance_m, 100.0 * m.coverage, m.corridors_visited, m.corridors,
+                   m.collisions, explore::state_name(session.controller().telemetry().state));
+      next_progress_s += 60.0;
+    }
+  }
+  session.stop();
+  const double wall_s = static_cast<double>(host.now_us() - wall0) * 1e-6;
+  const SimSummary m = session.summary();
+  if (a.has("--json")) {
+    print_json(session, m, static_cast<uint64_t>(seed), wall_s);
+  } else {
+    print_text(session, m, static_cast<uint64_t>(seed), wall_s);
+  }
+  if (log_file.f && std::fflush(log_file.f) != 0) {
+    std::fprintf(stderr, "lrnav sim: writing the log failed\n");
+    return 2;
+  }
+  if (a.has("--check")) {
+    const bool ok = m.collisions == 0 && m.min_clearance_m >= 0.15 && m.coverage >= 0.80;
+    if (!ok) std::fprintf(stderr, "lrnav sim: targets missed (collisions 0, clearance >= 0.15 m, coverage >= 80 %%)\n");
+    return ok ? 0 : 1;
+  }
+  return 0;
+}
 
 }  // namespace lrnav::fw

@@ -29,6 +29,31 @@ uint64_t splitmix(uint64_t& s) {
   return z ^ (z >> 31);
 }
 
+// Doors: one per door_spacing on average along every side wall, each shifted by up to a
+// third of the spacing and one in five left out, from a hash of the wall and the door's
+// index, so that doors are not a periodic texture (which would fool the self-similarity
+// vanishing-point measure the way real corridors do not).
+uint32_t hash3(uint32_t a, uint32_t b, uint32_t c) {
+  uint32_t h = a * 0x9E3779B1u ^ (b + 0x7F4A7C15u) * 0x85EBCA77u ^ (c + 0x165667B1u) * 0xC2B2AE3Du;
+  h ^= h >> 15;
+  h *= 0x2C1B3C6Du;
+  h ^= h >> 12;
+  return h;
+}
+
+bool door_at(const WallSegment& s, float a, float spacing) {
+  const uint32_t wall = static_cast<uint32_t>(std::lround(s.c * 100.0f)) * 4u + s.axis * 2u + (s.open_side > 0 ? 1u : 0u);
+  const int k0 = static_cast<int>(std::floor(a / spacing));
+  for (int k = k0 - 1; k <= k0; ++k) {
+    const uint32_t h = hash3(wall, static_cast<uint32_t>(k), 0x5EEDu);
+    if (h % 5u == 0u) continue;  // no door here
+    const float shift = (static_cast<float>((h >> 8) & 0xFFFFu) / 65535.0f) * (spacing / 3.0f);
+    const float start = static_cast<float>(k) * spacing + shift;
+    if (a >= start && a < start + kDoorWidthM) return true;
+  }
+  return false;
+}
+
 float overlap(float a0, float a1, float p0, float p1) {
   return std::max(0.0f, std::min(a1, p1) - std::max(a0, p0));
 }
@@ -129,9 +154,7 @@ void Renderer::radiance(double x_m, double z_m, double yaw_deg, int w, int h) {
         if (door_spacing > 0.0f) {
           const float a = s.axis == 0 ? ox + t * dx : oz + t * dz;
           if (a - s.a0 > kDoorMarginM && s.a1 - a > kDoorMarginM) {
-            const float phase = s.open_side > 0 ? 0.0f : 0.5f * door_spacing;
-            const float m = (a - phase) - door_spacing * std::floor((a - phase) / door_spacing);
-            has_door = m < kDoorWidthM;
+            has_door = door_at(s, a, door_spacing);
           }
         }
       }

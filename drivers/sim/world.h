@@ -38,7 +38,7 @@ struct WorldStyle {
   double floor = 0.60;
   double ceiling = 0.45;
   double end_wall = 0.70;       // short walls closing a corridor
-  double door = 0.40;
+  double door = 0.65;
   double light = 1.25;          // ceiling light panels
   double light_spacing_m = 3.2;
   double door_spacing_m = 4.5;
