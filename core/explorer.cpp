@@ -64,10 +64,8 @@ const char* reason_name(Reason r) {
     case Reason::recovered_stop: return "recovered_stop";
     case Reason::backed_off: return "backed_off";
     case Reason::probe_point: return "probe_point";
-    case Reason::side_known: return "side_known";
     case Reason::go_straight: return "go_straight";
     case Reason::at_opening_centre: return "at_opening_centre";
-    case Reason::side_closed: return "side_closed";
   }
   return "unknown";
 }
@@ -105,6 +103,8 @@ Status validate(const ExplorerConfig& c, const char** why) {
   else if (!in(c.side_advance_m, 0.0f, 5.0f)) w = "side_advance_m must be 0..5";
   else if (!in(c.side_memory_radius_m, 0.0f, 5.0f)) w = "side_memory_radius_m must be 0..5";
   else if (!in(c.heading_snap_gain, 0.0f, 1.0f)) w = "heading_snap_gain must be 0..1";
+  else if (!in(c.heading_agree_deg, 0.5f, 45.0f)) w = "heading_agree_deg must be 0.5..45";
+  else if (c.heading_resync_frames < 1 || c.heading_resync_frames > 10000) w = "heading_resync_frames must be 1..10000";
   else if (!in(c.turn_tolerance_deg, 0.1f, 30.0f)) w = "turn_tolerance_deg must be 0.1..30";
   else if (!in(c.turn_gain, 0.1f, 20.0f)) w = "turn_gain must be 0.1..20";
   else if (!in(c.min_turn_dps, 0.0f, c.max_turn_dps)) w = "min_turn_dps must be 0..max_turn_dps";
@@ -150,11 +150,14 @@ void Explorer::reset(int64_t t_us) {
   ring_head_ = ring_count_ = 0;
   scan_n_ = 0;
   est_x_ = est_y_ = theta_off_ = 0.0;
+  have_axis_ = false;
+  agree_frames_ = disagree_frames_ = 0;
   have_theta_ = false;
   travelled_ = 0.0;
-  mid_probe_ = known_side_ = false;
+  mid_probe_ = false;
+  prev_open_ = this_open_ = 0;
   n_places_ = 0;
-  place_ = decided_place_ = -1;
+  place_ = -1;
   rng_ = 0x9e3779b9u;
 }
 
@@ -190,13 +193,12 @@ void Explorer::enter(State s, Reason r, int64_t t_us) {
   if (s == State::follow) {
     last_valid_us_ = t_us;      // the invalid-perception timer restarts in a new corridor
     travelled_ = 0.0;
-    const bool same_corridor = r == Reason::go_straight || r == Reason::side_closed;
+    const bool same_corridor = r == Reason::go_straight;
     if (!same_corridor) {
       corridor_fresh_ = true;   // the next settled sample restarts the corridor entropy
-      decided_place_ = -1;
+      prev_open_ = 0;
     }
     mid_probe_ = false;
-    known_side_ = false;
   }
   if (s == State::recover) ++stats_.recoveries;
 }
@@ -264,7 +266,7 @@ Command Explorer::limit(Command c, float dt) {
 Command Explorer::follow(const Input& in) {
   const Percept& p = in.percept;
   const int64_t t = in.t_us;
-  const bool same_corridor = last_reason_ == Reason::go_straight || last_reason_ == Reason::side_closed;
+  const bool same_corridor = last_reason_ == Reason::go_straight;
   const bool settling = elapsed_s(t) < (same_corridor ? 0.3f * cfg_.follow_settle_s : cfg_.follow_settle_s);
   const bool usable = p.valid && p.heading_valid;
   if (!usable) {
@@ -318,7 +320,25 @@ Command Explorer::follow(const Input& in) {
   if (p.lateral_valid)
     target_deg = -clampf(cfg_.lateral_gain * p.lateral_m / kDeg, -cfg_.max_lateral_heading_deg,
                          cfg_.max_lateral_heading_deg);
-  const float err_deg = p.heading_deg - target_deg;
+  // Heading to steer on: the perception's filtered heading, unless (fuse_odometry) it
+  // disagrees with the odometric heading against the corridor axis of the snapped frame by
+  // more than heading_agree_deg: then the odometric one (a burst of wrong estimates near a
+  // junction must not steer the robot into a wall). Agreeing estimates keep the snapped
+  // frame aligned (update_pose).
+  float heading_deg = p.heading_deg;
+  if (cfg_.fuse_odometry && have_axis_ && !(std::fabs(p.heading_deg - odo_heading_deg()) < cfg_.heading_agree_deg)) {
+    if (++disagree_frames_ > cfg_.heading_resync_frames) {
+      // A lasting disagreement: the odometric frame is wrong, not the perception. Re-sync.
+      theta_off_ = wrap_pi(theta_off_ + static_cast<double>((odo_heading_deg() - p.heading_deg) * kDeg));
+      disagree_frames_ = 0;
+    } else {
+      heading_deg = odo_heading_deg();  // an outlier (or garbage): hold the odometric heading
+      ++stats_.heading_outliers;
+    }
+  } else {
+    disagree_frames_ = 0;
+  }
+  const float err_deg = heading_deg - target_deg;
   Command c;
   c.w_radps = cfg_.heading_gain * err_deg * kDeg;  // turned right -> turn left (CCW)
   float frac = 1.0f;
@@ -459,6 +479,12 @@ void Explorer::finish_scan(const Input& in) {
   turn_to_cw(best_cw, Reason::scan_best_entropy);
 }
 
+float Explorer::odo_heading_deg() const {
+  const double th = pose_theta();
+  const double axis = std::round(th / (kPi / 2.0)) * (kPi / 2.0);
+  return static_cast<float>(wrap_pi(axis - th) / static_cast<double>(kDeg));  // > 0: right of the axis
+}
+
 int Explorer::dir_index(double theta) const {
   const long k = std::lround(theta / (kPi / 2.0));
   return static_cast<int>(((k % 4) + 4) % 4);
@@ -479,11 +505,14 @@ void Explorer::update_pose(const Input& in) {
   if (state_ == State::follow) {
     travelled_ += std::fabs(ds);
     // Corridors meet at right angles: pull the odometric heading onto the nearest axis.
+    // Only estimates that agree with odometry within heading_agree_deg pull it.
     if (p.valid && p.heading_valid && std::fabs(p.heading_deg) < 10.0f &&
-        elapsed_s(in.t_us) >= cfg_.follow_settle_s) {
+        elapsed_s(in.t_us) >= cfg_.follow_settle_s &&
+        (!have_axis_ || std::fabs(p.heading_deg - odo_heading_deg()) < cfg_.heading_agree_deg)) {
       const double axis = th + static_cast<double>(p.heading_deg * kDeg);
       const double nearest = std::round(axis / (kPi / 2.0)) * (kPi / 2.0);
       theta_off_ = wrap_pi(theta_off_ + static_cast<double>(cfg_.heading_snap_gain) * wrap_pi(nearest - axis));
+      if (++agree_frames_ >= 5) have_axis_ = true;
     }
   }
 }
@@ -517,41 +546,25 @@ int Explorer::choose_direction(const Place& pl, int fwd) {
   return best[(rng_ >> 16) % static_cast<uint32_t>(nb)];
 }
 
-void Explorer::decide_at_place(int k, const Input& in) {
-  Place& pl = places_[static_cast<size_t>(k)];
-  decided_place_ = k;
-  const int fwd = dir_index(pose_theta());
-  const int d = choose_direction(pl, fwd);
-  ++pl.taken[static_cast<size_t>(d)];
-  if (d == fwd) return;
-  ++stats_.memory_hits;
-  place_ = k;
-  mid_probe_ = true;
-  known_side_ = true;
-  left_first_ = d == (fwd + 1) % 4;
-  start_turn(State::probe_first, left_first_ ? kPi / 2.0 : -kPi / 2.0, Reason::side_known, in.t_us);
-}
-
 bool Explorer::side_probe_point(const Input& in) {
   const Percept& p = in.percept;
   if (cfg_.side_probe_interval_m <= 0.0f) return false;
   if (p.distance_valid && p.distance_m < cfg_.side_probe_min_end_m) return false;
-  // A remembered opening at this spot: decide without probing.
-  const int k = find_place(est_x_, est_y_, 0.3, true);
-  if (k >= 0 && k != decided_place_) {
-    decide_at_place(k, in);
-    return state_ != State::follow;
-  }
   if (travelled_ < static_cast<double>(cfg_.side_probe_interval_m)) return false;
   travelled_ = 0.0;
-  if (find_place(est_x_, est_y_, static_cast<double>(cfg_.side_memory_radius_m), false) >= 0) {
-    ++stats_.memory_hits;  // probed here before
+  // Probed here before and both sides were walls: no need to stop again.
+  const int k = find_place(est_x_, est_y_, static_cast<double>(cfg_.side_memory_radius_m), false);
+  if (k >= 0 && places_[static_cast<size_t>(k)].open == 0 && places_[static_cast<size_t>(k)].probed != 0) {
+    ++stats_.memory_hits;
+    prev_open_ = 0;
     return false;
   }
-  int slot = n_places_;
-  if (slot >= kSidePlaces) return false;  // memory full: no more probes
-  ++n_places_;
-  places_[static_cast<size_t>(slot)] = Place{static_cast<float>(est_x_), static_cast<float>(est_y_), 0, 0, {}};
+  int slot = k;
+  if (slot < 0) {
+    if (n_places_ >= kSidePlaces) return false;  // memory full: no more side probes
+    slot = n_places_++;
+    places_[static_cast<size_t>(slot)] = Place{static_cast<float>(est_x_), static_cast<float>(est_y_), 0, 0, {}};
+  }
   place_ = slot;
   ++stats_.side_probes;
   enter(State::side_stop, Reason::probe_point, in.t_us);
@@ -563,50 +576,48 @@ void Explorer::finish_side_probe(const Input& in, float h) {
   const bool open = h >= h_axis_ - cfg_.side_open_drop_bits;
   Place& pl = places_[static_cast<size_t>(place_)];
   const int facing = dir_index(pose_theta());
-  if (known_side_) {  // verifying a remembered opening
-    if (open) {
-      ++stats_.side_turns;
-      enter(State::follow, Reason::first_side_open, in.t_us);
-    } else {
-      pl.open = static_cast<uint8_t>(pl.open & ~(1u << facing));
-      start_turn(State::turn, -side * kPi / 2.0, Reason::side_closed, in.t_us);
-    }
-    return;
-  }
   pl.probed = static_cast<uint8_t>(pl.probed | (1u << facing));
   if (open) pl.open = static_cast<uint8_t>(pl.open | (1u << facing));
+  else pl.open = static_cast<uint8_t>(pl.open & ~(1u << facing));
   if (state_ == State::probe_first) {
-    first_open_ = open;
+    this_open_ = open ? static_cast<uint8_t>(1u << facing) : 0;
     start_turn(State::probe_second, -side * kPi, open ? Reason::first_side_open : Reason::first_side_closed, in.t_us);
     return;
   }
-  // Both sides known. The opening's centre lies about side_advance_m further on: remember it
-  // there (revisits decide at the centre), and this point as closed.
+  if (open) this_open_ = static_cast<uint8_t>(this_open_ | (1u << facing));
+  // Openings seen for the first time on this pass (the previous probe point showed a wall
+  // there): the robot is within side_probe_interval_m past the opening's near edge, so its
+  // centre lies about side_advance_m further on. An opening already seen at the previous
+  // point was decided there.
+  const uint8_t fresh = static_cast<uint8_t>(this_open_ & ~prev_open_);
+  prev_open_ = this_open_;
   const int fwd = (facing + (left_first_ ? 1 : 3)) % 4;  // facing the second side
-  if (pl.open != 0) {
-    if (n_places_ < kSidePlaces) {
-      const double ax = static_cast<double>(fwd) * kPi / 2.0;  // in the snapped frame
-      Place c = pl;
-      c.x = static_cast<float>(static_cast<double>(pl.x) + cfg_.side_advance_m * std::cos(ax));
-      c.y = static_cast<float>(static_cast<double>(pl.y) + cfg_.side_advance_m * std::sin(ax));
-      c.taken = {};
-      pl.open = 0;
-      const int ck = n_places_++;
-      places_[static_cast<size_t>(ck)] = c;
-      decided_place_ = ck;
-      const int d = choose_direction(c, fwd);
-      ++places_[static_cast<size_t>(ck)].taken[static_cast<size_t>(d)];
-      if (d != fwd) {
-        ++stats_.side_turns;
-        advance_sign_ = d == (fwd + 1) % 4 ? 1.0 : -1.0;
-        advance_phase_ = 0;
-        back_x_ = in.odom.x_m;
-        back_y_ = in.odom.y_m;
-        approach_m_ = static_cast<double>(cfg_.side_advance_m);
-        // Rotate back to the axis first: from the second side that is +-pi/2.
-        start_turn(State::side_advance, side * kPi / 2.0, Reason::second_side_open, in.t_us);
-        return;
-      }
+  if (fresh != 0) {
+    // Choice statistics are kept at the opening's estimated centre.
+    const double ax = static_cast<double>(fwd) * kPi / 2.0;  // in the snapped frame
+    const double cx = static_cast<double>(pl.x) + cfg_.side_advance_m * std::cos(ax);
+    const double cy = static_cast<double>(pl.y) + cfg_.side_advance_m * std::sin(ax);
+    int ck = find_place(cx, cy, 1.0, true);
+    if (ck < 0 && n_places_ < kSidePlaces) {
+      ck = n_places_++;
+      places_[static_cast<size_t>(ck)] = Place{static_cast<float>(cx), static_cast<float>(cy), fresh, 0, {}};
+    }
+    Place tmp{};
+    Place& c = ck >= 0 ? places_[static_cast<size_t>(ck)] : tmp;
+    c.open = static_cast<uint8_t>(c.open | fresh);
+    Place options = c;
+    options.open = fresh;
+    const int d = choose_direction(options, fwd);
+    ++c.taken[static_cast<size_t>(d)];
+    if (d != fwd) {
+      ++stats_.side_turns;
+      advance_sign_ = d == (fwd + 1) % 4 ? 1.0 : -1.0;
+      advance_phase_ = 0;
+      approach_m_ = static_cast<double>(cfg_.side_advance_m);
+      // Rotate back to the axis first: from the second side that is +-pi/2.
+      start_turn(State::side_advance, side * kPi / 2.0,
+                 d == facing ? Reason::second_side_open : Reason::first_side_open, in.t_us);
+      return;
     }
   }
   start_turn(State::turn, side * kPi / 2.0, Reason::go_straight, in.t_us);
@@ -687,7 +698,6 @@ Command Explorer::step(const Input& in) {
       if ((still && e >= 0.3f) || e > cfg_.stop_timeout_s) {
         h_axis_ = sample_n_ > 0 ? sample_sum_ / static_cast<float>(sample_n_) : p.entropy;
         mid_probe_ = true;
-        known_side_ = false;
         left_first_ = next_left_first_;
         next_left_first_ = !next_left_first_;
         start_turn(State::probe_first, left_first_ ? kPi / 2.0 : -kPi / 2.0, Reason::stopped, t);
@@ -761,8 +771,7 @@ Command Explorer::step(const Input& in) {
     case State::turn_around: {
       const double rem = turn_goal_ - turned_;
       if (std::fabs(rem) < static_cast<double>(cfg_.turn_tolerance_deg * kDeg)) {
-        const bool back_to_axis = last_reason_ == Reason::go_straight || last_reason_ == Reason::side_closed;
-        enter(State::follow, back_to_axis ? last_reason_ : Reason::turn_done, t);
+        enter(State::follow, last_reason_ == Reason::go_straight ? Reason::go_straight : Reason::turn_done, t);
       } else if (elapsed_s(t) > cfg_.turn_timeout_s) {
         enter(State::recover, Reason::turn_timeout, t);
       } else {

@@ -65,10 +65,8 @@ enum class Reason : uint8_t {
   recovered_stop,        // recover: stopped: scan for the corridor
   backed_off,            // back_off: reversed far enough: scan
   probe_point,           // follow: a side-probe point (side_probe_interval_m travelled)
-  side_known,            // follow: a remembered opening here is taken without probing
   go_straight,           // side probe: no opening taken: back to the corridor axis
   at_opening_centre,     // side_advance: reached the estimated centre of the opening
-  side_closed,           // turn (remembered opening): verified closed: back to the axis
 };
 const char* reason_name(Reason r);
 
@@ -151,8 +149,11 @@ struct ExplorerConfig {
   float side_probe_min_end_m = 3.0f;  // no side probe when the end is closer than this
   float side_open_drop_bits = 0.4f;   // side open: H >= H(along the corridor) - this
   float side_advance_m = 0.5f;        // from the first open probe to the opening's centre
-  float side_memory_radius_m = 0.5f;  // a probe point this close to a remembered one is known
+  float side_memory_radius_m = 0.5f;  // no new probe this close to a point with walls both sides
   float heading_snap_gain = 0.05f;    // odometric heading pulled onto the corridor axes per frame
+  float heading_agree_deg = 8.0f;     // only estimates this close to odometry pull it
+  int heading_resync_frames = 30;     // disagreement lasting this long: trust the perception
+  bool fuse_odometry = true;          // reject headings odometry contradicts (see follow)
   // Turns.
   float turn_tolerance_deg = 3.0f;
   float turn_gain = 3.0f;             // w per rad of remaining angle
@@ -195,6 +196,7 @@ struct ExplorerStats {
   uint32_t side_probes = 0;          // probes in the middle of corridors
   uint32_t side_turns = 0;           // side corridors taken from the middle of a corridor
   uint32_t memory_hits = 0;          // probe points answered from memory
+  uint32_t heading_outliers = 0;     // follow frames steered on odometry instead
   uint32_t state_entries[kStateCount] = {};
 };
 
@@ -252,9 +254,9 @@ class Explorer {
   Command limit(Command c, float dt);
   void update_pose(const Input& in);
   [[nodiscard]] int dir_index(double theta) const;
+  [[nodiscard]] float odo_heading_deg() const;
   int find_place(double x, double y, double radius, bool with_open) const;
   int choose_direction(const Place& pl, int fwd);
-  void decide_at_place(int k, const Input& in);
   bool side_probe_point(const Input& in);
   void finish_side_probe(const Input& in, float h);
 
@@ -295,6 +297,9 @@ class Explorer {
 
   // Dead reckoning and the side-probe memory.
   double est_x_ = 0.0, est_y_ = 0.0, theta_off_ = 0.0;
+  bool have_axis_ = false;     // the snapped frame has been aligned by the perception
+  int agree_frames_ = 0;
+  int disagree_frames_ = 0;
   double odo_x_ = 0.0, odo_y_ = 0.0;
   double travelled_ = 0.0;     // along the corridor since the last probe point or turn
   bool mid_probe_ = false;     // the probe states serve a side probe (not an end)
@@ -302,9 +307,8 @@ class Explorer {
   int place_ = -1;             // memory entry of the current probe point
   double advance_sign_ = 0.0;  // side being approached in side_advance (+1 left, -1 right)
   int advance_phase_ = 0;      // side_advance: 0 rotate back to the axis, 1 creep
-  bool known_side_ = false;    // probe_first verifies a remembered opening
-  bool first_open_ = false;
-  int decided_place_ = -1;     // place decided on this pass (not decided again)
+  uint8_t this_open_ = 0;      // open directions found at this probe point
+  uint8_t prev_open_ = 0;      // ... and at the previous one on this pass
   std::array<Place, kSidePlaces> places_{};
   int n_places_ = 0;
   uint32_t rng_ = 0x9e3779b9u;

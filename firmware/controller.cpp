@@ -18,6 +18,7 @@ const char* fault_name(uint8_t bit) {
     case fault_camera_stall: return "camera_stall";
     case fault_base_lost: return "base_lost";
     case fault_base_stall: return "base_stall";
+    case fault_perception_invalid: return "perception_invalid";
     default: return "unknown";
   }
 }
@@ -44,6 +45,9 @@ Status validate(const ControllerConfig& c, const char** why) {
     w = "camera_stall_us must be 10000..5000000";
   else if (c.base_timeout_us < 10000 || c.base_timeout_us > 5000000)
     w = "base_timeout_us must be 10000..5000000";
+  else if (!(c.invalid_turn_dps >= 0.0f && c.invalid_turn_dps <= 300.0f)) w = "invalid_turn_dps must be 0..300";
+  else if (!(c.invalid_rotate_max_s >= 0.0f && c.invalid_rotate_max_s <= 3600.0f))
+    w = "invalid_rotate_max_s must be 0..3600";
   if (w != nullptr) {
     if (why != nullptr) *why = w;
     return Errc::invalid_argument;
@@ -113,6 +117,7 @@ Status Controller::start() {
   explorer_.reset(started_us_);
   last_frame_us_ = -1;
   last_valid_us_ = -1;
+  last_output_us_ = -1;
   prev_faults_ = 0;
   started_ = true;
   hal::logf(log_, hal::LogLevel::notice, kComp, "started: %d tasks, tick budget %u us, perception '%s'",
@@ -163,6 +168,7 @@ void Controller::run_camera(int64_t now_us) {
   tel_.perception_t_us = frame_.t_us;
   tel_.new_frame = true;
   ++tel_.frames;
+  last_output_us_ = now_us;
   if (p.valid) last_valid_us_ = now_us;
 }
 
@@ -207,8 +213,11 @@ void Controller::run_explorer(int64_t now_us) {
 void Controller::run_watchdog(int64_t now_us) {
   uint8_t f = fault_none;
   const int64_t valid_ref = last_valid_us_ >= 0 ? last_valid_us_ : started_us_;
+  const int64_t output_ref = last_output_us_ >= 0 ? last_output_us_ : started_us_;
   const int64_t frame_ref = last_frame_us_ >= 0 ? last_frame_us_ : started_us_;
-  if (last_valid_us_ < 0 || now_us - valid_ref > cfg_.perception_timeout_us) f |= fault_perception_stale;
+  if (last_output_us_ < 0 || now_us - output_ref > cfg_.perception_timeout_us) f |= fault_perception_stale;
+  const bool invalid = last_valid_us_ < 0 || now_us - valid_ref > cfg_.perception_timeout_us;
+  if (invalid) f |= fault_perception_invalid;
   const hal::CameraState cs = camera_.status().state;
   if (now_us - frame_ref > cfg_.camera_stall_us || cs != hal::CameraState::streaming)
     f |= fault_camera_stall;
@@ -219,20 +228,35 @@ void Controller::run_watchdog(int64_t now_us) {
   if (bs.stall_left || bs.stall_right || bs.bumpers != 0) f |= fault_base_stall;
 
   const uint8_t gating = f & static_cast<uint8_t>(fault_perception_stale | fault_camera_stall | fault_base_lost);
-  const bool allowed = gating == 0;
+  const float invalid_s = static_cast<float>(static_cast<double>(now_us - valid_ref) * 1e-6);
+  const bool allowed = gating == 0 && !(invalid && invalid_s > cfg_.invalid_rotate_max_s);
+  const bool translate = allowed && !invalid;
   if (!allowed && tel_.motion_allowed) tel_.fault_since_us = now_us;
   if (allowed) tel_.fault_since_us = -1;
   tel_.motion_allowed = allowed;
   tel_.faults = f;
   const uint8_t changed = static_cast<uint8_t>(f ^ prev_faults_);
-  for (uint8_t bit = 1; bit != 0 && bit <= fault_base_stall; bit = static_cast<uint8_t>(bit << 1)) {
+  for (uint8_t bit = 1; bit != 0 && bit <= fault_perception_invalid; bit = static_cast<uint8_t>(bit << 1)) {
     if ((changed & bit) == 0) continue;
     const bool on = (f & bit) != 0;
-    hal::logf(log_, on ? hal::LogLevel::warning : hal::LogLevel::notice, "watchdog", "%s %s",
-              fault_name(bit), on ? "raised: commanding zero velocity" : "cleared");
+    const char* act = bit == fault_perception_invalid ? "raised: no translation"
+                      : bit == fault_base_stall        ? "raised"
+                                                       : "raised: commanding zero velocity";
+    const hal::LogLevel lvl = !on ? hal::LogLevel::notice
+                              : bit == fault_perception_invalid ? hal::LogLevel::info
+                                                                : hal::LogLevel::warning;
+    hal::logf(log_, lvl, "watchdog", "%s %s",
+              fault_name(bit), on ? act : "cleared");
   }
   prev_faults_ = f;
-  tel_.cmd = allowed ? tel_.explorer_cmd : explore::Command{};
+  tel_.translation_allowed = translate;
+  explore::Command c = allowed ? tel_.explorer_cmd : explore::Command{};
+  if (!translate) {
+    c.v_mps = 0.0f;
+    const float wmax = cfg_.invalid_turn_dps * 0.017453292519943295f;
+    c.w_radps = c.w_radps > wmax ? wmax : (c.w_radps < -wmax ? -wmax : c.w_radps);
+  }
+  tel_.cmd = c;
   (void)base_.command_velocity(tel_.cmd.v_mps, tel_.cmd.w_radps);
 }
 

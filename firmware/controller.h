@@ -10,11 +10,15 @@
 //   c.stop();
 //
 // Safety: the motion watchdog (never skipped by the scheduler) is the only task that sends a
-// velocity command to the base. It sends zero while any fault holds: no valid perception for
-// longer than perception_timeout_us, no camera frame for longer than camera_stall_us (or the
-// camera reports stalled/lost/failed), the base link lost or the motors disabled, or no base
-// packet for longer than base_timeout_us. With the default timeouts and a 30 Hz tick, zero
-// velocity is commanded within 150 ms + one tick (< 200 ms) of the fault.
+// velocity command to the base. It sends zero while any of these faults holds: no perception
+// output (no frame processed) for longer than perception_timeout_us, no camera frame for
+// longer than camera_stall_us (or the camera reports stalled/lost/failed), the base link lost
+// or the motors disabled, or no base packet for longer than base_timeout_us. No *valid*
+// perception (frames arrive but carry no corridor estimate, e.g. facing a wall) for longer
+// than perception_timeout_us forces the translational velocity to zero; rotation in place at
+// most invalid_turn_dps stays allowed so the explorer can turn to find the corridor, for at
+// most invalid_rotate_max_s, then everything stops. With the default timeouts and a 30 Hz
+// tick the zero command goes out within 150 ms + one tick (< 200 ms) of the fault.
 // No heap use after start().
 #pragma once
 
@@ -46,6 +50,8 @@ struct ControllerConfig {
   int64_t perception_timeout_us = 150000;
   int64_t camera_stall_us = 150000;
   int64_t base_timeout_us = 150000;     // no packet from the base for this long: link lost
+  float invalid_turn_dps = 60.0f;       // rotation allowed while perception is invalid
+  float invalid_rotate_max_s = 120.0f;  // ... for at most this long, then a full stop
   bool require_base_rx = true;          // false for bases that report no last_rx_us
   explore::ExplorerConfig explorer{};
 };
@@ -60,6 +66,7 @@ enum Fault : uint8_t {
   fault_camera_stall = 1u << 1,      // no frame within camera_stall_us, or camera not streaming
   fault_base_lost = 1u << 2,         // base not enabled, or silent for base_timeout_us
   fault_base_stall = 1u << 3,        // stall or bumper bits (passed to the explorer; not gating)
+  fault_perception_invalid = 1u << 4,// frames but no valid perception: no translation
 };
 const char* fault_name(uint8_t single_bit);
 
@@ -73,7 +80,8 @@ struct Telemetry {
   explore::Reason reason = explore::Reason::none;   // reason of the last transition
   explore::Command explorer_cmd{};                  // what the explorer asked for
   explore::Command cmd{};                           // what was sent to the base
-  bool motion_allowed = false;                      // watchdog gate open
+  bool motion_allowed = false;                      // watchdog gate open (any motion)
+  bool translation_allowed = false;                 // forward/backward motion allowed
   uint8_t faults = fault_none;
   int64_t fault_since_us = -1;                      // when the current gated stretch began
   bool new_frame = false;                           // a frame was processed this tick
@@ -142,6 +150,7 @@ class Controller {
   hal::CapturedFrame frame_{};
   int64_t last_frame_us_ = -1;        // control time of the last frame
   int64_t last_valid_us_ = -1;        // control time of the last valid perception
+  int64_t last_output_us_ = -1;       // control time of the last perception output
   int64_t started_us_ = 0;
   uint8_t prev_faults_ = 0;
   bool started_ = false;

@@ -38,9 +38,8 @@ class PerceptionStage {
   virtual const char* name() const = 0;
 };
 
-// The production stage over core/perception.h with its default configuration and an ideal
-// calibration (56 deg horizontal field of view). Errc::not_supported when this build has no
-// core/perception.h yet (out stays empty).
+// The production stage over core/perception.h with its default configuration and the
+// built-in 56 deg calibration (default_calibration()).
 Status make_core_perception(std::unique_ptr<PerceptionStage>& out);
 
 }  // namespace lrnav::fw

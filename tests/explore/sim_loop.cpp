@@ -118,13 +118,37 @@ LoopResult run_loop(const sim::World& world, const LoopOptions& opt) {
   scorer.init(map);
   const int64_t t0 = clock.now_us();
   const int64_t t_end = t0 + static_cast<int64_t>(opt.minutes * 60e6);
+  std::FILE* trace = opt.trace_csv != nullptr ? std::fopen(opt.trace_csv, "w") : nullptr;
+  if (trace != nullptr) std::fprintf(trace, "t_s,x_m,z_m,yaw_deg,v,w_dps,state,heading,dist,entropy,valid,clear\n");
+  uint32_t seen_collisions = 0;
+  double last_near = -100.0;
   while (clock.now_us() < t_end) {
     ctl.tick();
     scorer.observe(base.footprint());
+    const auto& tel = ctl.telemetry();
+    const double ts = static_cast<double>(clock.now_us() - t0) * 1e-6;
+    const sim::Pose& tp = base.truth();
+    const double clear = map.clearance(base.footprint());
+    if (trace != nullptr)
+      std::fprintf(trace, "%.3f,%.3f,%.3f,%.2f,%.3f,%.1f,%s,%.2f,%.2f,%.3f,%d,%.3f\n", ts, tp.x_m, tp.z_m, tp.yaw_deg,
+                   static_cast<double>(tel.cmd.v_mps), static_cast<double>(tel.cmd.w_radps) * 57.29578,
+                   explore::state_name(tel.state), static_cast<double>(tel.perception.heading_deg),
+                   static_cast<double>(tel.perception.distance_m), static_cast<double>(tel.perception.entropy),
+                   tel.perception.valid ? 1 : 0, clear);
+    if (base.collisions() != seen_collisions || (clear < 0.15 && ts - last_near > 5.0)) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "t=%.1f %s x=%.2f z=%.2f yaw=%.1f state=%s clear=%.3f\n", ts,
+                    base.collisions() != seen_collisions ? "COLLISION" : "near", tp.x_m, tp.z_m, tp.yaw_deg,
+                    explore::state_name(tel.state), clear);
+      res.events += buf;
+      seen_collisions = base.collisions();
+      last_near = ts;
+    }
     if (!ctl.telemetry().motion_allowed) ++res.gated_ticks;
     const int64_t next = ctl.next_tick_us();
     clock.sleep_until_us(next > clock.now_us() ? next : clock.now_us() + 1000);
   }
+  if (trace != nullptr) std::fclose(trace);
   ctl.stop();
   const auto& st = ctl.explorer().stats();
   res.sim_s = static_cast<double>(clock.now_us() - t0) * 1e-6;

@@ -42,6 +42,7 @@ struct LoopOptions {
   bool lateral = false;
   fw::ControllerConfig controller{};
   bool verbose = false;            // transitions to stderr
+  const char* trace_csv = nullptr; // per-tick trace file
 };
 
 struct LoopResult {
@@ -55,6 +56,7 @@ struct LoopResult {
   uint32_t ends = 0, turns = 0, dead_ends = 0, recoveries = 0, scans = 0, gated_ticks = 0;
   uint32_t transitions = 0;
   std::string error;               // set when the loop could not start
+  std::string events;              // collisions and near misses: time, pose, state
 };
 
 LoopResult run_loop(const sim::World& world, const LoopOptions& opt);

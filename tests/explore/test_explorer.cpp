@@ -167,6 +167,7 @@ TEST(Explorer, FollowRespectsLimitsAndSlowsNearTheEnd) {
   c.max_speed_mps = 0.3f;
   c.max_turn_dps = 20.0f;
   c.scan_turn_dps = 15.0f;
+  c.fuse_odometry = false;  // the scripted heading does not follow the robot's turning
   Harness h(c);
   h.to_follow();
   h.run(2.0);
@@ -183,6 +184,20 @@ TEST(Explorer, FollowRespectsLimitsAndSlowsNearTheEnd) {
   h.p.heading_deg = NAN;  // garbage must not leak into the command
   h.step();
   EXPECT_TRUE(std::isfinite(h.cmd.w_radps));
+}
+
+TEST(Explorer, FollowRejectsHeadingBurstsOdometryContradicts) {
+  Harness h;
+  h.to_follow();
+  h.run(2.0);  // perception and odometry agree: the snapped frame is aligned
+  h.p = Harness::corridor(10.0f, 20.0f);  // a burst of 20 deg estimates while odometry says 0
+  h.step();
+  h.step();
+  EXPECT_NEAR(h.cmd.w_radps, 0.0f, 0.02f) << "an outlier must not steer";
+  EXPECT_GT(h.ex.stats().heading_outliers, 0u);
+  // The disagreement lasts: the perception wins and the robot turns back to the axis.
+  h.run(static_cast<double>(h.cfg.heading_resync_frames + 5) * 0.0333);
+  EXPECT_GT(h.cmd.w_radps, 0.05f);
 }
 
 TEST(Explorer, FollowStopsAtTheEndAfterConfirmation) {
