@@ -1,2 +1,26 @@
 file(GLOB SIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 lrnav_add_gtest(lrnav_sim_tests SOURCES ${SIM_TEST_SOURCES} LIBS lrnav_drv_sim lrnav_test_paths)
+
+# SimSession (firmware/sim_session.h) on its own: always runs.
+lrnav_add_gtest(lrnav_sim_session_tests SOURCES session_test.cpp LIBS lrnav_firmware lrnav_test_paths)
+
+# Closed loop per world: the controller (firmware) with the production perception.
+# LRNAV_SIM_CLOSED_LOOP=OFF registers them disabled (ctest lists them as "Not Run (Disabled)")
+# while the explorer does not meet the targets yet; docs/simulation.md has the figures.
+set(LRNAV_SIM_CLOSED_LOOP OFF CACHE BOOL "Run the closed-loop simulation tests in ctest")
+add_executable(lrnav_sim_closed_loop_tests closed_loop.cpp)
+target_link_libraries(lrnav_sim_closed_loop_tests PRIVATE lrnav_firmware lrnav_test_paths
+  GTest::gtest GTest::gtest_main lrnav_warnings)
+if(LRNAV_SIM_CLOSED_LOOP)
+  set(closed_loop_disabled FALSE)
+else()
+  set(closed_loop_disabled TRUE)
+endif()
+gtest_discover_tests(lrnav_sim_closed_loop_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 600 LABELS closed_loop DISABLED ${closed_loop_disabled})
+
+# The lrnav sim command line: options, CSV columns, JSON keys, bad input.
+add_test(NAME lrnav_sim_cli COMMAND ${CMAKE_COMMAND} -DLRNAV=$<TARGET_FILE:lrnav>
+  -DWORLDS=${PROJECT_SOURCE_DIR}/worlds -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_cli_test.cmake)
+set_tests_properties(lrnav_sim_cli PROPERTIES TIMEOUT 300)

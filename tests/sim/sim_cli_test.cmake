@@ -1,0 +1,77 @@
+# lrnav sim command-line contract (issue #4 item 6), run as: cmake -DLRNAV=... -DWORLDS=... -DOUT=... -P
+file(MAKE_DIRECTORY ${OUT})
+
+# check(MESSAGE CONDITION...): fails the test with MESSAGE unless the condition holds.
+function(check msg)
+  if(NOT (${ARGN}))
+    message(FATAL_ERROR "lrnav sim: ${msg}")
+  endif()
+endfunction()
+
+# 1. A short run with --json and --log.
+execute_process(COMMAND ${LRNAV} sim --minutes 0.2 --seed 3 --json --log ${OUT}/log.csv --quiet
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+check("exit status ${rc}: ${err}" rc EQUAL 0)
+foreach(key sim_minutes distance_m collisions min_clearance_m corridors_visited turns dead_ends cpu coverage)
+  string(JSON v ERROR_VARIABLE jerr GET "${out}" ${key})
+  check("JSON key '${key}' missing: ${jerr} in ${out}" jerr STREQUAL "NOTFOUND")
+endforeach()
+string(JSON minutes GET "${out}" sim_minutes)
+check("sim_minutes ${minutes}, asked for 0.2" minutes GREATER_EQUAL 0.2 AND minutes LESS 0.21)
+string(JSON world GET "${out}" world)
+check("default world is '${world}'" world STREQUAL "built-in")
+string(JSON ntasks LENGTH "${out}" cpu tasks)
+check("cpu.tasks has ${ntasks} entries" ntasks GREATER 2)
+set(found_watchdog FALSE)
+math(EXPR last "${ntasks} - 1")
+foreach(i RANGE ${last})
+  string(JSON name GET "${out}" cpu tasks ${i} name)
+  string(JSON count GET "${out}" cpu tasks ${i} count)
+  string(JSON maxus GET "${out}" cpu tasks ${i} max_us)
+  if(name STREQUAL "watchdog")
+    set(found_watchdog TRUE)
+    check("watchdog ran ${count} times in 12 s" count GREATER 300)
+  endif()
+endforeach()
+check("no watchdog task in cpu.tasks" found_watchdog)
+
+file(STRINGS ${OUT}/log.csv lines)
+list(LENGTH lines n)
+list(GET lines 0 header)
+string(FIND "${header}" "t_s,x_m,z_m,yaw_deg,v_mps,w_dps,state,heading_deg,distance_m,collision" at)
+check("log header is '${header}'" at EQUAL 0)
+# 12 s at 30 Hz: 360 ticks (plus the header), a tick or two either way.
+check("log has ${n} lines for 12 s at 30 Hz" n GREATER 355 AND n LESS 370)
+list(GET lines 1 first)
+string(REPLACE "," ";" cols "${first}")
+list(GET cols 1 x0)
+list(GET cols 2 z0)
+check("the built-in world starts at (0, 0), log says (${x0}, ${z0})" x0 EQUAL 0 AND z0 EQUAL 0)
+
+# 2. A world file and the text summary.
+execute_process(COMMAND ${LRNAV} sim --world ${WORLDS}/small_t.toml --minutes 0.05 --quiet
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+check("small_t: exit ${rc}: ${err}" rc EQUAL 0)
+string(FIND "${out}" "world small_t" at)
+check("summary does not name the world: ${out}" at GREATER_EQUAL 0)
+string(FIND "${out}" "min clearance" at)
+check("summary has no clearance: ${out}" at GREATER_EQUAL 0)
+
+# 3. A malformed world is rejected with file, line and reason.
+file(WRITE ${OUT}/bad.toml "[robot]\nx = 0.0\nzz = 0.0\n[[corridor]]\nx0 = -1\nz0 = -1\nx1 = 1\nz1 = 10\n")
+execute_process(COMMAND ${LRNAV} sim --world ${OUT}/bad.toml --minutes 0.05
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+check("bad world: exit ${rc}" rc EQUAL 2)
+string(FIND "${err}" "bad.toml:3: unknown key 'zz' in [robot]" at)
+check("bad world message: ${err}" at GREATER_EQUAL 0)
+
+# 4. Bad options are named.
+execute_process(COMMAND ${LRNAV} sim --minutes abc RESULT_VARIABLE rc ERROR_VARIABLE err)
+check("--minutes abc: exit ${rc}" rc EQUAL 2)
+string(FIND "${err}" "--minutes" at)
+check("--minutes abc message: ${err}" at GREATER_EQUAL 0)
+execute_process(COMMAND ${LRNAV} sim --log /nonexistent/dir/log.csv --minutes 0.05 RESULT_VARIABLE rc ERROR_VARIABLE err)
+check("unwritable log: exit ${rc}" rc EQUAL 2)
+string(FIND "${err}" "/nonexistent/dir/log.csv" at)
+check("unwritable log message: ${err}" at GREATER_EQUAL 0)
+message(STATUS "lrnav sim command line: all checks passed")
