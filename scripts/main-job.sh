@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The main job, given the lrnav binary. Until the simulator lands (issue #4) it replays the
-# shared render set.
+# The main job, given the lrnav binary: the whole controller in closed loop in the simulator
+# on the built-in floor plan, default simulated minutes (issue #4). Progress on stderr, the
+# summary on stdout.
 set -euo pipefail
 lrnav=$1
-shared=${LRNAV_SHARED_DIR:-$(cd "$(dirname "$0")/../.." && pwd)/shared}
-exec "$lrnav" replay "$shared/datasets/corridor-renders/drive_00c"
+exec "$lrnav" sim
