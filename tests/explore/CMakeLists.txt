@@ -3,6 +3,10 @@ lrnav_add_gtest(lrnav_explore_tests
   SOURCES test_scheduler.cpp test_explorer.cpp
   LIBS lrnav_core lrnav_test_paths)
 
+lrnav_add_gtest(lrnav_controller_tests
+  SOURCES test_controller.cpp alloc_counter.cpp
+  LIBS lrnav_firmware lrnav_test_paths)
+
 # Closed loop with the simulator (drivers/sim) when it is in the build.
 if(TARGET lrnav_drv_sim)
   add_library(lrnav_explore_simloop STATIC sim_loop.cpp)
