@@ -6,4 +6,6 @@ if(LRNAV_BUILD_BENCH)
   add_executable(lrnav_benchmarks ${BENCH_SOURCES})
   target_link_libraries(lrnav_benchmarks PRIVATE lrnav_core lrnav_hal ${LRNAV_DRIVER_LIBS}
     lrnav_test_paths benchmark::benchmark_main lrnav_warnings)
+  # Closed-loop benchmarks run the firmware's controller (firmware/sim_session.h).
+  target_link_libraries(lrnav_benchmarks PRIVATE lrnav_firmware)
 endif()
