@@ -12,6 +12,8 @@
 // velocities (w positive turning right, like yaw); heading_deg, distance_m what perception
 // reported (filtered; empty when not valid); collision 1 while the footprint touches a wall;
 // cmd_w_dps the command sent to the base, also positive turning right.
+// --frames DIR records every frame the controller received as DIR/frame_NNNNNN.pgm with
+// DIR/truth.csv (frame,t_s,x_m,z_m,yaw_deg: the true camera pose), a replayable folder.
 // Progress goes to stderr once per simulated minute; the summary to stdout at the end (one
 // JSON object with --json). Exit status 0, or 1 with --check when a target was missed
 // (a collision, clearance below 0.15 m or coverage below 80 %), 2 on bad input.
@@ -19,6 +21,7 @@
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <thread>
@@ -76,6 +79,20 @@ void write_log_row(std::FILE* f, const SimSession& s) {
                ps.distance_valid ? 1 : 0, s.scorer().last_clearance_m(), s.scorer().coverage(),
                static_cast<double>(t.cmd.v_mps), -static_cast<double>(t.cmd.w_radps) * 180.0 / kPi,
                static_cast<unsigned>(t.faults));
+}
+
+bool record_frame(const std::string& dir, uint32_t index, const SimSession& s, std::FILE* truth) {
+  const hal::CapturedFrame& f = s.camera().last_frame();
+  const sim::Pose& p = s.camera().last_camera_pose();
+  char name[32];
+  std::snprintf(name, sizeof name, "/frame_%06u.pgm", index);
+  File out;
+  out.f = std::fopen((dir + name).c_str(), "wb");
+  if (!out.f) return false;
+  std::fprintf(out.f, "P5\n%d %d\n255\n", NavFrame::kWidth, NavFrame::kHeight);
+  if (std::fwrite(f.frame.px.data(), 1, f.frame.px.size(), out.f) != f.frame.px.size()) return false;
+  const double t_s = static_cast<double>(f.t_us - s.start_us()) * 1e-6;
+  return std::fprintf(truth, "%u,%.4f,%.4f,%.4f,%.3f\n", index, t_s, p.x_m, p.z_m, p.yaw_deg) > 0;
 }
 
 // JSON string body: the world name is the only free text.
@@ -149,6 +166,7 @@ int cmd_sim(int argc, char** argv) {
   a.option("--minutes", "M", "simulated minutes, fractions allowed", "5");
   a.option("--seed", "N", "seed of the sensor noise and odometry drift", "1");
   a.option("--log", "FILE", "CSV, one row per control tick (true pose, state, perception)");
+  a.option("--frames", "DIR", "record the frames and their true camera pose (truth.csv) into DIR");
   a.flag("--json", "print the summary as one JSON object");
   a.flag("--realtime", "pace the simulation to the wall clock (default: as fast as possible)");
   a.flag("--check", "exit 1 unless no collision, clearance >= 0.15 m and coverage >= 80 %");
@@ -181,6 +199,19 @@ int cmd_sim(int argc, char** argv) {
     std::fprintf(log_file.f, "t_s,x_m,z_m,yaw_deg,v_mps,w_dps,state,heading_deg,distance_m,collision,"
                              "heading_valid,distance_valid,clearance_m,coverage,cmd_v_mps,cmd_w_dps,faults\n");
   }
+  File truth_file;
+  std::string frames_dir;
+  if (a.has("--frames")) {
+    frames_dir = a.value("--frames");
+    std::error_code ec;
+    std::filesystem::create_directories(frames_dir, ec);
+    truth_file.f = std::fopen((frames_dir + "/truth.csv").c_str(), "w");
+    if (ec || !truth_file.f) {
+      std::fprintf(stderr, "lrnav sim: cannot record frames into '%s'\n", frames_dir.c_str());
+      return 2;
+    }
+    std::fprintf(truth_file.f, "frame,t_s,x_m,z_m,yaw_deg\n");
+  }
   std::unique_ptr<PerceptionStage> perception;
   if (Status s = make_core_perception(perception); !s) {
     std::fprintf(stderr, "lrnav sim: the perception pipeline (core/perception.h) is not in this build: %s\n",
@@ -203,10 +234,18 @@ int cmd_sim(int argc, char** argv) {
   const double total_s = minutes * 60.0;
   const int64_t wall0 = host.now_us();
   double next_progress_s = 60.0;
+  uint32_t recorded = 0;
   if (!quiet) std::fprintf(stderr, "lrnav sim: world %s, %.2f simulated minutes, seed %ld\n", world.name.c_str(), minutes, seed);
   while (session.sim_seconds() < total_s) {
     session.step();
     if (log_file.f) write_log_row(log_file.f, session);
+    if (truth_file.f && session.camera().status().frames != recorded) {
+      recorded = session.camera().status().frames;
+      if (!record_frame(frames_dir, recorded - 1, session, truth_file.f)) {
+        std::fprintf(stderr, "lrnav sim: writing frames into '%s' failed\n", frames_dir.c_str());
+        return 2;
+      }
+    }
     if (realtime) host.sleep_until_us(wall0 + static_cast<int64_t>(session.sim_seconds() * 1e6));
     if (!quiet && session.sim_seconds() >= next_progress_s) {
       const SimSummary m = session.summary();

@@ -62,9 +62,11 @@ class SimSession {
   void stop();
 
   [[nodiscard]] double sim_seconds() const;   // since start()
+  [[nodiscard]] int64_t start_us() const { return t0_us_; }  // control time of start()
   [[nodiscard]] SimSummary summary() const;
   [[nodiscard]] const sim::SimBase& base() const { return base_; }
   [[nodiscard]] const sim::Scorer& scorer() const { return scorer_; }
+  [[nodiscard]] const sim::SimCamera& camera() const { return camera_; }
   [[nodiscard]] const Controller& controller() const { return *controller_; }
   [[nodiscard]] const sim::World& world() const { return world_; }
 

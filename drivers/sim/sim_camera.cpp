@@ -38,9 +38,11 @@ Status SimCamera::next_frame(hal::CapturedFrame& out, int32_t timeout_ms) {
   const Pose& p = base_.truth();
   const double yaw = p.yaw_deg * 3.14159265358979323846 / 180.0;
   const double fwd = renderer_.camera().forward_m;
-  renderer_.render(p.x_m + fwd * std::sin(yaw), p.z_m + fwd * std::cos(yaw), p.yaw_deg, out.frame);
+  last_pose_ = Pose{p.x_m + fwd * std::sin(yaw), p.z_m + fwd * std::cos(yaw), p.yaw_deg};
+  renderer_.render(last_pose_.x_m, last_pose_.z_m, last_pose_.yaw_deg, out.frame);
   out.t_us = next_us_;
   out.sequence = sequence_++;
+  last_ = out;
   next_us_ += period_us_;
   ++status_.frames;
   return {};

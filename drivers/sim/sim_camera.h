@@ -25,6 +25,10 @@ class SimCamera final : public hal::Camera {
   hal::CameraStatus status() const override { return status_; }
 
   int64_t period_us() const { return period_us_; }
+  // The last frame delivered and the true camera pose it was rendered from (simulator side:
+  // recording simulated data sets with exact truth, never an input to the controller).
+  const hal::CapturedFrame& last_frame() const { return last_; }
+  const Pose& last_camera_pose() const { return last_pose_; }
 
  private:
   Renderer& renderer_;
@@ -34,6 +38,8 @@ class SimCamera final : public hal::Camera {
   int64_t next_us_ = 0;
   uint32_t sequence_ = 0;
   hal::CameraStatus status_{};
+  hal::CapturedFrame last_{};
+  Pose last_pose_{};
 };
 
 }  // namespace lrnav::sim

@@ -57,7 +57,24 @@ check("summary does not name the world: ${out}" at GREATER_EQUAL 0)
 string(FIND "${out}" "min clearance" at)
 check("summary has no clearance: ${out}" at GREATER_EQUAL 0)
 
-# 3. A malformed world is rejected with file, line and reason.
+# 3. --frames records a replayable folder: one PGM per frame and truth.csv.
+file(REMOVE_RECURSE ${OUT}/frames)
+execute_process(COMMAND ${LRNAV} sim --minutes 0.05 --frames ${OUT}/frames --quiet
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+check("--frames: exit ${rc}: ${err}" rc EQUAL 0)
+file(GLOB pgms ${OUT}/frames/frame_*.pgm)
+list(LENGTH pgms npgm)
+check("--frames wrote ${npgm} frames for 3 s at 30 Hz" npgm GREATER 85 AND npgm LESS 95)
+file(SIZE ${OUT}/frames/frame_000000.pgm size)
+check("frame_000000.pgm is ${size} bytes, not a 32x24 P5" size EQUAL 781)
+file(STRINGS ${OUT}/frames/truth.csv truth)
+list(LENGTH truth ntruth)
+math(EXPR want "${npgm} + 1")
+check("truth.csv has ${ntruth} lines for ${npgm} frames" ntruth EQUAL want)
+list(GET truth 0 theader)
+check("truth.csv header '${theader}'" theader STREQUAL "frame,t_s,x_m,z_m,yaw_deg")
+
+# 4. A malformed world is rejected with file, line and reason.
 file(WRITE ${OUT}/bad.toml "[robot]\nx = 0.0\nzz = 0.0\n[[corridor]]\nx0 = -1\nz0 = -1\nx1 = 1\nz1 = 10\n")
 execute_process(COMMAND ${LRNAV} sim --world ${OUT}/bad.toml --minutes 0.05
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -65,7 +82,7 @@ check("bad world: exit ${rc}" rc EQUAL 2)
 string(FIND "${err}" "bad.toml:3: unknown key 'zz' in [robot]" at)
 check("bad world message: ${err}" at GREATER_EQUAL 0)
 
-# 4. Bad options are named.
+# 5. Bad options are named.
 execute_process(COMMAND ${LRNAV} sim --minutes abc RESULT_VARIABLE rc ERROR_VARIABLE err)
 check("--minutes abc: exit ${rc}" rc EQUAL 2)
 string(FIND "${err}" "--minutes" at)

@@ -3,6 +3,8 @@
 // rendered at the base's pose at capture time.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "drivers/sim/sim_camera.h"
 
 namespace lrnav::sim {
@@ -73,6 +75,11 @@ TEST(SimCamera, FramesFollowTheBase) {
   }
   EXPECT_GT(r.base->truth().yaw_deg, 30.0);
   EXPECT_NE(a.frame.px, b.frame.px);
+  // The recorder's view: the last frame and the true camera pose 0.15 m ahead of the centre.
+  EXPECT_EQ(r.cam->last_frame().frame.px, b.frame.px);
+  EXPECT_EQ(r.cam->last_frame().sequence, b.sequence);
+  const Pose& cp = r.cam->last_camera_pose();
+  EXPECT_NEAR(std::hypot(cp.x_m - r.base->truth().x_m, cp.z_m - r.base->truth().z_m), 0.15, 0.02);
 }
 
 TEST(SimCamera, NotStartedIsAnError) {
