@@ -104,6 +104,7 @@ Status validate(const ExplorerConfig& c, const char** why) {
   else if (!in(c.side_memory_radius_m, 0.0f, 5.0f)) w = "side_memory_radius_m must be 0..5";
   else if (!in(c.heading_snap_gain, 0.0f, 1.0f)) w = "heading_snap_gain must be 0..1";
   else if (!in(c.heading_agree_deg, 0.5f, 45.0f)) w = "heading_agree_deg must be 0.5..45";
+  else if (!in(c.heading_trust_s, 0.0f, 30.0f)) w = "heading_trust_s must be 0..30";
   else if (c.heading_resync_frames < 1 || c.heading_resync_frames > 10000) w = "heading_resync_frames must be 1..10000";
   else if (!in(c.turn_tolerance_deg, 0.1f, 30.0f)) w = "turn_tolerance_deg must be 0.1..30";
   else if (!in(c.turn_gain, 0.1f, 20.0f)) w = "turn_gain must be 0.1..20";
@@ -158,7 +159,7 @@ void Explorer::reset(int64_t t_us) {
   prev_open_ = this_open_ = 0;
   n_places_ = 0;
   place_ = -1;
-  rng_ = 0x9e3779b9u;
+  rng_ = cfg_.seed;
 }
 
 float Explorer::scan_entropy(int i) const {
@@ -326,7 +327,10 @@ Command Explorer::follow(const Input& in) {
   // junction must not steer the robot into a wall). Agreeing estimates keep the snapped
   // frame aligned (update_pose).
   float heading_deg = p.heading_deg;
-  if (cfg_.fuse_odometry && have_axis_ && !(std::fabs(p.heading_deg - odo_heading_deg()) < cfg_.heading_agree_deg)) {
+  // Just after a turn the odometry carries the turn's scale error: the perception leads.
+  const bool fresh_corridor = elapsed_s(t) < cfg_.follow_settle_s + cfg_.heading_trust_s;
+  if (cfg_.fuse_odometry && have_axis_ && !fresh_corridor &&
+      !(std::fabs(p.heading_deg - odo_heading_deg()) < cfg_.heading_agree_deg)) {
     if (++disagree_frames_ > cfg_.heading_resync_frames) {
       // A lasting disagreement: the odometric frame is wrong, not the perception. Re-sync.
       theta_off_ = wrap_pi(theta_off_ + static_cast<double>((odo_heading_deg() - p.heading_deg) * kDeg));
@@ -415,7 +419,11 @@ void Explorer::finish_scan(const Input& in) {
   // The robot is past the full turn by (-turned_ - 2 pi): count that overshoot in.
   const double overshoot_cw = -turned_ - 2.0 * kPi;
   auto turn_to_cw = [&](float cw_deg, Reason r) {
-    const double delta = wrap_pi(-(static_cast<double>(cw_deg) * static_cast<double>(kDeg) - overshoot_cw));
+    double delta = wrap_pi(-(static_cast<double>(cw_deg) * static_cast<double>(kDeg) - overshoot_cw));
+    if (cfg_.scan_snap_to_axes && have_axis_) {  // corridors meet at right angles
+      const double target = pose_theta() + delta;
+      delta += wrap_pi(std::round(target / (kPi / 2.0)) * (kPi / 2.0) - target);
+    }
     start_turn(State::turn, delta, r, in.t_us);
   };
 
@@ -506,12 +514,14 @@ void Explorer::update_pose(const Input& in) {
     travelled_ += std::fabs(ds);
     // Corridors meet at right angles: pull the odometric heading onto the nearest axis.
     // Only estimates that agree with odometry within heading_agree_deg pull it.
-    if (p.valid && p.heading_valid && std::fabs(p.heading_deg) < 10.0f &&
-        elapsed_s(in.t_us) >= cfg_.follow_settle_s &&
-        (!have_axis_ || std::fabs(p.heading_deg - odo_heading_deg()) < cfg_.heading_agree_deg)) {
+    const float e = elapsed_s(in.t_us);
+    const bool fresh_corridor = e < cfg_.follow_settle_s + cfg_.heading_trust_s;
+    if (p.valid && p.heading_valid && std::fabs(p.heading_deg) < 10.0f && e >= cfg_.follow_settle_s &&
+        (!have_axis_ || fresh_corridor || std::fabs(p.heading_deg - odo_heading_deg()) < cfg_.heading_agree_deg)) {
       const double axis = th + static_cast<double>(p.heading_deg * kDeg);
       const double nearest = std::round(axis / (kPi / 2.0)) * (kPi / 2.0);
-      theta_off_ = wrap_pi(theta_off_ + static_cast<double>(cfg_.heading_snap_gain) * wrap_pi(nearest - axis));
+      const double gain = static_cast<double>(cfg_.heading_snap_gain) * (fresh_corridor ? 3.0 : 1.0);
+      theta_off_ = wrap_pi(theta_off_ + (gain > 1.0 ? 1.0 : gain) * wrap_pi(nearest - axis));
       if (++agree_frames_ >= 5) have_axis_ = true;
     }
   }

@@ -150,9 +150,11 @@ struct ExplorerConfig {
   float side_open_drop_bits = 0.4f;   // side open: H >= H(along the corridor) - this
   float side_advance_m = 0.5f;        // from the first open probe to the opening's centre
   float side_memory_radius_m = 0.5f;  // no new probe this close to a point with walls both sides
+  uint32_t seed = 0x9e3779b9u;        // tie-breaks between equally taken directions
   float heading_snap_gain = 0.05f;    // odometric heading pulled onto the corridor axes per frame
   float heading_agree_deg = 8.0f;     // only estimates this close to odometry pull it
-  int heading_resync_frames = 30;     // disagreement lasting this long: trust the perception
+  int heading_resync_frames = 150;    // disagreement lasting this long: trust the perception
+  float heading_trust_s = 2.0f;       // after the settle time: perception leads, fast snap
   bool fuse_odometry = true;          // reject headings odometry contradicts (see follow)
   // Turns.
   float turn_tolerance_deg = 3.0f;
@@ -163,6 +165,7 @@ struct ExplorerConfig {
   float scan_turn_dps = 30.0f;
   float scan_step_deg = 3.0f;         // entropy bin width (the data sets use 3 deg)
   float scan_timeout_s = 30.0f;
+  bool scan_snap_to_axes = false;     // recovery: head along the snapped axis nearest the best
   float stall_speed_mps = 0.03f;      // measured speed below this ...
   float stall_time_s = 1.0f;          // ... for this long while commanding >= 0.1 m/s: stall
   float back_off_m = 0.25f;

@@ -3,6 +3,7 @@
 // kinematic robot that integrates the explorer's own commands into odometry (REP-103).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -187,7 +188,9 @@ TEST(Explorer, FollowRespectsLimitsAndSlowsNearTheEnd) {
 }
 
 TEST(Explorer, FollowRejectsHeadingBurstsOdometryContradicts) {
-  Harness h;
+  ExplorerConfig c;
+  c.side_probe_interval_m = 0.0f;
+  Harness h(c);
   h.to_follow();
   h.run(2.0);  // perception and odometry agree: the snapped frame is aligned
   h.p = Harness::corridor(10.0f, 20.0f);  // a burst of 20 deg estimates while odometry says 0
@@ -195,9 +198,18 @@ TEST(Explorer, FollowRejectsHeadingBurstsOdometryContradicts) {
   h.step();
   EXPECT_NEAR(h.cmd.w_radps, 0.0f, 0.02f) << "an outlier must not steer";
   EXPECT_GT(h.ex.stats().heading_outliers, 0u);
-  // The disagreement lasts: the perception wins and the robot turns back to the axis.
-  h.run(static_cast<double>(h.cfg.heading_resync_frames + 5) * 0.0333);
-  EXPECT_GT(h.cmd.w_radps, 0.05f);
+  // The disagreement lasts: the perception wins and the robot turns towards its axis.
+  float max_w = 0.0f;
+  for (int i = 0; i < h.cfg.heading_resync_frames - 5; ++i) {
+    h.step();
+    max_w = std::max(max_w, h.cmd.w_radps);
+  }
+  EXPECT_LT(max_w, 0.02f) << "no steering on the outlier before the re-sync";
+  for (int i = 0; i < 20; ++i) {
+    h.step();
+    max_w = std::max(max_w, h.cmd.w_radps);
+  }
+  EXPECT_GT(max_w, 0.05f);
 }
 
 TEST(Explorer, FollowStopsAtTheEndAfterConfirmation) {
@@ -453,6 +465,68 @@ TEST(Explorer, TurnAroundTimeoutRecovers) {
   h.rotates = false;
   ASSERT_TRUE(h.run_until(State::recover, h.cfg.turn_timeout_s + 1.0));
   EXPECT_TRUE(h.saw(State::turn_around, State::recover, Reason::turn_timeout));
+}
+
+// --- side probes in the middle of a corridor ------------------------------------------------
+
+// A corridor along +x (theta 0) with an opening to the left for x in [3, 5].
+void opening_scene(Harness& h) {
+  h.script = [](Harness& hh) {
+    hh.p = Harness::corridor(20.0f);
+    const double th = hh.odom.theta_rad;
+    if (std::fabs(wrap_pi(th)) < 30.0 * kDeg) return;  // along the corridor: high entropy
+    hh.p.heading_valid = false;
+    const bool left = std::fabs(wrap_pi(th - kPi / 2)) < 20.0 * kDeg;
+    const bool in_opening = hh.odom.x_m > 3.0 && hh.odom.x_m < 5.0;
+    hh.p.entropy = (left && in_opening) ? 5.1f : 3.0f;
+    if (left && in_opening && hh.ex.state() == State::follow) {
+      hh.p = Harness::corridor(20.0f);  // into the side corridor
+    }
+  };
+}
+
+TEST(Explorer, SideProbeStopsProbesBothSidesAndGoesStraightAtWalls) {
+  Harness h;
+  opening_scene(h);
+  h.to_follow();
+  ASSERT_TRUE(h.run_until(State::side_stop, 5.0));
+  EXPECT_TRUE(h.saw(State::follow, State::side_stop, Reason::probe_point));
+  ASSERT_TRUE(h.run_until(State::probe_second, 10.0));
+  EXPECT_TRUE(h.saw(State::probe_first, State::probe_second, Reason::first_side_closed));
+  ASSERT_TRUE(h.run_until(State::turn, 10.0));
+  EXPECT_TRUE(h.saw(State::probe_second, State::turn, Reason::go_straight));
+  ASSERT_TRUE(h.run_until(State::follow, 10.0));
+  EXPECT_TRUE(h.saw(State::turn, State::follow, Reason::go_straight));
+  EXPECT_NEAR(h.odom.theta_rad, 0.0, 5.0 * kDeg);
+  EXPECT_GE(h.ex.stats().side_probes, 1u);
+}
+
+TEST(Explorer, SideProbeTakesAnOpeningAtItsCentreOrGoesOn) {
+  int turned = 0, straight = 0;
+  for (uint32_t seed = 1; seed <= 8; ++seed) {
+    ExplorerConfig c;
+    c.seed = seed;
+    Harness h(c);
+    opening_scene(h);
+    h.to_follow();
+    // Drive until the robot has passed the opening or turned into it.
+    for (int i = 0; i < 3000 && h.odom.x_m < 6.0 && h.ex.stats().side_turns == 0; ++i) h.step();
+    if (h.ex.stats().side_turns == 0) {
+      ++straight;
+      EXPECT_EQ(h.ex.state(), State::follow);
+      continue;
+    }
+    ++turned;
+    EXPECT_TRUE(h.saw(State::probe_second, State::side_advance, Reason::first_side_open));
+    ASSERT_TRUE(h.run_until(State::turn, 10.0));
+    EXPECT_TRUE(h.saw(State::side_advance, State::turn, Reason::at_opening_centre));
+    ASSERT_TRUE(h.run_until(State::follow, 10.0));
+    EXPECT_NEAR(h.odom.theta_rad, kPi / 2, 6.0 * kDeg);
+    // Within side_interval/2 of the opening's centre (x = 4).
+    EXPECT_NEAR(h.odom.x_m, 4.0, 0.6);
+  }
+  EXPECT_GT(turned, 0);
+  EXPECT_GT(straight, 0);
 }
 
 // --- recovery: scan for the corridor --------------------------------------------------------
