@@ -92,6 +92,11 @@ float Renderer::ceiling_at(float x, float z) const {
     across = z - static_cast<float>(0.5 * (r.z0 + r.z1));
     along = x - static_cast<float>(r.x0);
   }
+  if (s.light_rows > 1.5) {
+    // Two rows, a quarter of the corridor's width either side of the centre line.
+    const float quarter = 0.25f * static_cast<float>(r.along_z() ? r.width_x() : r.length_z());
+    across = std::fabs(across) - quarter;
+  }
   if (std::fabs(across) > 0.5f * kLightWidthM) return base;
   const float m = along - spacing * std::floor(along / spacing);
   return std::fabs(m - 0.5f * spacing) < 0.5f * kLightLengthM ? static_cast<float>(s.light) : base;

@@ -51,6 +51,8 @@ bool validate_world(const World& w, int& line, std::string& reason) {
     }
   }
   if (!(s.light >= 0.0 && s.light <= 10.0)) return fail(line, reason, w.style_line, "style light must be in [0, 10], got %g", s.light);
+  if (!(s.light_rows == 1.0 || s.light_rows == 2.0))
+    return fail(line, reason, w.style_line, "style light_rows must be 1 or 2, got %g", s.light_rows);
   if (!(s.light_spacing_m == 0.0 || (s.light_spacing_m >= 1.5 && s.light_spacing_m <= 100.0)))
     return fail(line, reason, w.style_line, "style light_spacing_m must be 0 (no lights) or in [1.5, 100], got %g", s.light_spacing_m);
   if (!(s.door_spacing_m == 0.0 || (s.door_spacing_m >= 1.5 && s.door_spacing_m <= 100.0)))

@@ -41,6 +41,7 @@ struct WorldStyle {
   double door = 0.65;
   double light = 1.25;          // ceiling light panels
   double light_spacing_m = 3.2;
+  double light_rows = 1;        // 1: on the centre line; 2: two rows a quarter width either side
   double door_spacing_m = 4.5;
   double ceiling_height_m = 2.7;
 };

@@ -122,11 +122,12 @@ class Parser {
     WorldStyle& s = w.style;
     const char* where = "[style]";
     return only_keys(t, where, {"wall", "floor", "ceiling", "end_wall", "door", "light", "light_spacing_m",
-                                "door_spacing_m", "ceiling_height_m"}) &&
+                                "light_rows", "door_spacing_m", "ceiling_height_m"}) &&
            number(t, where, "wall", false, s.wall) && number(t, where, "floor", false, s.floor) &&
            number(t, where, "ceiling", false, s.ceiling) && number(t, where, "end_wall", false, s.end_wall) &&
            number(t, where, "door", false, s.door) && number(t, where, "light", false, s.light) &&
            number(t, where, "light_spacing_m", false, s.light_spacing_m) &&
+           number(t, where, "light_rows", false, s.light_rows) &&
            number(t, where, "door_spacing_m", false, s.door_spacing_m) &&
            number(t, where, "ceiling_height_m", false, s.ceiling_height_m);
   }

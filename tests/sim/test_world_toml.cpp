@@ -20,6 +20,7 @@ yaw_deg = 15
 [style]
 wall = 0.7
 light_spacing_m = 0
+light_rows = 2
 [[corridor]]
 x0 = -1.0
 z0 = -1.0
@@ -42,7 +43,8 @@ TEST(WorldToml, ParsesTheIssueFormat) {
   ASSERT_EQ(w.corridors.size(), 2u);
   EXPECT_DOUBLE_EQ(w.corridors[0].z1, 30.0);
   EXPECT_DOUBLE_EQ(w.corridors[1].x0, -5.0);  // integers are accepted as numbers
-  EXPECT_EQ(w.corridors[1].line, 14);
+  EXPECT_EQ(w.corridors[1].line, 15);
+  EXPECT_DOUBLE_EQ(w.style.light_rows, 2.0);
   EXPECT_DOUBLE_EQ(w.style.wall, 0.7);
   EXPECT_DOUBLE_EQ(w.style.light_spacing_m, 0.0);
   EXPECT_DOUBLE_EQ(w.style.floor, WorldStyle{}.floor);  // defaults kept
@@ -113,6 +115,7 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"\n[robot]\nx = 0.9\nz = 0.0\n" CORRIDOR, 2, "robot footprint"},
         Bad{ROBOT CORRIDOR "[style]\nfloor = 1.5\n", 9, "style floor must be a reflectance"},
         Bad{ROBOT CORRIDOR "[style]\nceiling_height_m = 1.0\n", 9, "ceiling_height_m must be in"},
+        Bad{ROBOT CORRIDOR "[style]\nlight_rows = 3\n", 9, "light_rows must be 1 or 2"},
         Bad{ROBOT CORRIDOR "[robot]\nx = 1.0\n", 9, "cannot redefine"},  // toml++'s own message, with the line
         Bad{ROBOT CORRIDOR "x0 = \n", 9, "expected"},        // TOML syntax error
         Bad{ROBOT CORRIDOR "[[obstacle]]\nx0 = 0\n", 9, "not supported"},
