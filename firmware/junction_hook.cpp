@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "firmware/junction_hook.h"
 
+#include <cstddef>
+
 #if __has_include("core/junction_classifier.h")
 #include "core/junction_classifier.h"
 #define LRNAV_HAVE_JUNCTION_CLASSIFIER 1
