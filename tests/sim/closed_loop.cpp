@@ -6,24 +6,13 @@
 // allows (kMinCoverage per world, measured with docs/simulation.md's 30-minute runs in mind).
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <string>
-#include <thread>
 
 #include "drivers/sim/world_toml.h"
 #include "firmware/sim_session.h"
 
 namespace lrnav::fw {
 namespace {
-
-class HostClock final : public hal::Clock {
- public:
-  int64_t now_us() const override {
-    return std::chrono::duration_cast<std::chrono::microseconds>(
-               std::chrono::steady_clock::now().time_since_epoch()).count();
-  }
-  void sleep_until_us(int64_t) override {}
-};
 
 struct Case {
   const char* world;      // file under worlds/, or "" for the built-in floor plan
@@ -46,11 +35,13 @@ TEST_P(ClosedLoop, NoCollisionClearanceAndCoverage) {
   }
   std::unique_ptr<PerceptionStage> perception;
   ASSERT_TRUE(make_core_perception(perception).ok()) << "the production perception must be in the build";
-  HostClock host;
+  // The scheduler's work clock stands still: no task is ever skipped for lack of time, so the
+  // run is the same on a loaded CI machine as on an idle one (lrnav sim measures real CPU).
+  hal::ManualClock cpu;
   hal::NullLog log;
   SimSessionOptions opt;
   opt.seed = 1;
-  SimSession s(world, opt, host, log);
+  SimSession s(world, opt, cpu, log);
   ASSERT_TRUE(s.start(std::move(perception)).ok());
   while (s.sim_seconds() < c.minutes * 60.0) s.step();
   s.stop();
