@@ -100,6 +100,7 @@ Status validate(const ExplorerConfig& c, const char** why) {
   else if (!in(c.side_probe_interval_m, 0.0f, 100.0f)) w = "side_probe_interval_m must be 0..100";
   else if (!in(c.side_probe_min_end_m, 0.0f, 100.0f)) w = "side_probe_min_end_m must be 0..100";
   else if (!in(c.side_open_drop_bits, 0.0f, 8.0f)) w = "side_open_drop_bits must be 0..8";
+  else if (!in(c.side_probe_first_m, 0.0f, 20.0f)) w = "side_probe_first_m must be 0..20";
   else if (!in(c.side_advance_m, 0.0f, 5.0f)) w = "side_advance_m must be 0..5";
   else if (!in(c.side_memory_radius_m, 0.0f, 5.0f)) w = "side_memory_radius_m must be 0..5";
   else if (!in(c.heading_snap_gain, 0.0f, 1.0f)) w = "heading_snap_gain must be 0..1";
@@ -193,8 +194,10 @@ void Explorer::enter(State s, Reason r, int64_t t_us) {
   stall_since_us_ = -1;
   if (s == State::follow) {
     last_valid_us_ = t_us;      // the invalid-perception timer restarts in a new corridor
-    travelled_ = 0.0;
     const bool same_corridor = r == Reason::go_straight;
+    // In a new corridor the first side probe waits until the robot is clear of the junction
+    // it came from (rotating in place near its corners risks the footprint).
+    travelled_ = same_corridor ? 0.0 : -static_cast<double>(cfg_.side_probe_first_m);
     if (!same_corridor) {
       corridor_fresh_ = true;   // the next settled sample restarts the corridor entropy
       prev_open_ = 0;

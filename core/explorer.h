@@ -147,6 +147,7 @@ struct ExplorerConfig {
   // robot only turns at ends, so it never takes a side corridor it passes). 0 = off.
   float side_probe_interval_m = 1.0f;
   float side_probe_min_end_m = 3.0f;  // no side probe when the end is closer than this
+  float side_probe_first_m = 1.0f;    // extra travel before the first probe in a new corridor
   float side_open_drop_bits = 0.4f;   // side open: H >= H(along the corridor) - this
   float side_advance_m = 0.5f;        // from the first open probe to the opening's centre
   float side_memory_radius_m = 0.5f;  // no new probe this close to a point with walls both sides

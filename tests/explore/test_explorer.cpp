@@ -517,7 +517,8 @@ TEST(Explorer, SideProbeTakesAnOpeningAtItsCentreOrGoesOn) {
       continue;
     }
     ++turned;
-    EXPECT_TRUE(h.saw(State::probe_second, State::side_advance, Reason::first_side_open));
+    EXPECT_TRUE(h.saw(State::probe_second, State::side_advance, Reason::first_side_open) ||
+                h.saw(State::probe_second, State::side_advance, Reason::second_side_open));
     ASSERT_TRUE(h.run_until(State::turn, 10.0));
     EXPECT_TRUE(h.saw(State::side_advance, State::turn, Reason::at_opening_centre));
     ASSERT_TRUE(h.run_until(State::follow, 10.0));
