@@ -13,4 +13,7 @@ if(TARGET lrnav_drv_sim)
   target_link_libraries(lrnav_explore_simloop PUBLIC lrnav_firmware lrnav_drv_sim PRIVATE lrnav_warnings)
   add_executable(explore_loop explore_loop_main.cpp)
   target_link_libraries(explore_loop PRIVATE lrnav_explore_simloop lrnav_warnings)
+  lrnav_add_gtest(lrnav_explore_loop_tests
+    SOURCES test_closed_loop_truth.cpp
+    LIBS lrnav_explore_simloop lrnav_test_paths)
 endif()

@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: MIT
+// The explorer in closed loop with the simulator and ground-truth perception (TruthPerception:
+// the simulator's heading and distance with noise, entropy from the rendered frames), so these
+// runs test the explorer and the controller apart from the perception pipeline. The closed-loop
+// tests with the production perception are in tests/sim. Asserted: no collision, minimum
+// clearance >= 0.15 m, and the coverage measured for these worlds (docs/algorithms/explorer.md).
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "drivers/sim/world_toml.h"
+#include "tests/explore/sim_loop.h"
+
+namespace {
+
+struct Case {
+  const char* world;  // under worlds/
+  double minutes;
+  uint64_t seed;
+  double min_coverage;
+};
+
+class TruthLoop : public ::testing::TestWithParam<Case> {};
+
+TEST_P(TruthLoop, NoCollisionClearanceAndCoverage) {
+  const Case& c = GetParam();
+  lrnav::sim::World w;
+  std::string err;
+  ASSERT_TRUE(lrnav::sim::load_world_file(std::string(LRNAV_SOURCE_DIR) + "/worlds/" + c.world, w, err).ok()) << err;
+  lrnav::test::LoopOptions o;
+  o.minutes = c.minutes;
+  o.seed = c.seed;
+  const lrnav::test::LoopResult r = lrnav::test::run_loop(w, o);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  RecordProperty("coverage", std::to_string(r.coverage));
+  RecordProperty("min_clearance_m", std::to_string(r.min_clearance_m));
+  EXPECT_EQ(r.collisions, 0u) << r.events;
+  EXPECT_GE(r.min_clearance_m, 0.15) << r.events;
+  EXPECT_GE(r.coverage, c.min_coverage);
+  EXPECT_GT(r.ends, 5u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Worlds, TruthLoop,
+                         ::testing::Values(Case{"small_t.toml", 30.0, 1, 0.85}, Case{"small_t.toml", 30.0, 3, 0.85},
+                                           Case{"facing_wall.toml", 30.0, 1, 0.85},
+                                           Case{"facing_wall.toml", 30.0, 2, 0.85}));
+
+}  // namespace
