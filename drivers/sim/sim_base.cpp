@@ -91,7 +91,7 @@ hal::BaseStatus SimBase::status() const {
   s.state = state_;
   s.motors_enabled = motors_;
   s.battery_v = static_cast<float>(p_.battery_v);
-  s.stall_left = s.stall_right = contact_;
+  s.stall_left = s.stall_right = pushing_;
   s.bumpers = contact_ ? (contact_front_ ? 0x01 : 0x02) : 0;  // bit 0 front, bit 1 rear
   s.last_rx_us = t_us_;
   return s;
@@ -105,6 +105,8 @@ void SimBase::advance_to(int64_t t_us) {
     return;
   }
   const int64_t step_us = std::max<int64_t>(1, static_cast<int64_t>(p_.step_s * 1e6));
+  if (t_us <= t_us_) return;
+  bool pushed = false;  // some step of this interval was blocked by a wall
   while (t_us_ < t_us) {
     const int64_t d_us = std::min(step_us, t_us - t_us_);
     const double dt = static_cast<double>(d_us) * 1e-6;
@@ -130,6 +132,7 @@ void SimBase::advance_to(int64_t t_us) {
     if (map_.collides(f)) {
       if (!contact_) ++collisions_;
       contact_ = true;
+      pushed = true;
       contact_front_ = v_ >= 0.0;
       v_ = w_dps_ = 0.0;
       cmd_v_ = cmd_w_dps_ = 0.0;  // a collision stops the base until commanded again
@@ -150,6 +153,7 @@ void SimBase::advance_to(int64_t t_us) {
     odo_.v_mps = static_cast<float>(mv);
     odo_.w_radps = static_cast<float>(wr);
   }
+  pushing_ = pushed;
   if (v_ == 0.0 && w_dps_ == 0.0) {
     odo_.v_mps = 0.0f;
     odo_.w_radps = 0.0f;

@@ -2,9 +2,11 @@
 // A simulated Pioneer 3-AT behind hal::Base: differential drive with the 0.50 m x 0.49 m
 // footprint, speed and acceleration limits, a command watchdog, odometry with seeded drift,
 // and collision detection against the world's walls. A collision stops the base at its last
-// free pose; it is reported through status() (both stall bits and the bumper bits of the
-// side that hit) while the contact lasts, and counted by collisions(). A command that moves
-// away from the wall is obeyed again.
+// free pose, is counted by collisions() (once per contact) and is reported through status():
+// the bumper bit of the side that hit (0x01 front, 0x02 rear) while the footprint touches the
+// wall (until it has backed off 2 cm), both stall bits after an update in which the base drove
+// into it (as the Pioneer's stall flags report blocked motors). The command is dropped: the
+// base stays stopped until commanded again; a command that moves away is obeyed.
 //
 // truth() is the simulator's own knowledge of the pose, for logging and scoring ONLY: the
 // controller sees the base through hal::Base (odometry, status) and nothing else.
@@ -69,6 +71,7 @@ class SimBase final : public hal::Base {
   bool started_ = false;
   bool contact_ = false;
   bool contact_front_ = false;
+  bool pushing_ = false;  // a step of the last advance was blocked by a wall (motor stall)
   uint32_t collisions_ = 0;
   // Odometry with drift.
   hal::Odometry odo_{};

@@ -86,13 +86,19 @@ TEST(SimBase, CollisionStopsReportsAndCounts) {
   // Stopped with its front at most one step (5 ms) short of the wall.
   EXPECT_NEAR(r.base.truth().z_m + 0.25, 50.0, 0.01);
   const hal::BaseStatus s = r.base.status();
-  EXPECT_TRUE(s.stall_left && s.stall_right);
+  EXPECT_TRUE(s.stall_left && s.stall_right) << "driving into the wall stalls the motors";
   EXPECT_EQ(s.bumpers, 0x01) << "front bumper";
+  // Standing still against the wall: the bumper stays pressed, the motors no longer stall.
+  for (int i = 0; i < 30; ++i) (void)r.base.update(r.t += kTick);
+  EXPECT_FALSE(r.base.status().stall_left);
+  EXPECT_EQ(r.base.status().bumpers, 0x01);
+  EXPECT_TRUE(r.base.in_contact());
   // Backing away is obeyed and clears the contact.
   r.drive(-0.3f, 0.0f, 1.0);
   EXPECT_FALSE(r.base.in_contact());
   EXPECT_LT(r.base.truth().z_m, 49.6);
   EXPECT_FALSE(r.base.status().stall_left);
+  EXPECT_EQ(r.base.status().bumpers, 0);
   // A second contact is counted again.
   r.drive(0.5f, 0.0f, 3.0);
   EXPECT_EQ(r.base.collisions(), 2u);
