@@ -23,10 +23,15 @@ struct FilterKey {
 constexpr FilterKey kFilterKeys[] = {
     {"filter.sigma_u_theta", &FilterNoise::sigma_u_theta, true},
     {"filter.sigma_u_d", &FilterNoise::sigma_u_d, true},
+    {"filter.sigma_w_theta", &FilterNoise::sigma_w_theta, false},
+    {"filter.sigma_w_d", &FilterNoise::sigma_w_d, false},
     {"filter.d0_m", &FilterNoise::d0_m, true},
     {"filter.sd_theta0", &FilterNoise::sd_theta0, true},
     {"filter.sd_d0", &FilterNoise::sd_d0, true},
+    {"filter.sd_d_dot0", &FilterNoise::sd_d_dot0, true},
+    {"filter.speed_sd", &FilterNoise::speed_sd, true},
     {"filter.gate_sigma", &FilterNoise::gate_sigma, false},
+    {"filter.huber_k", &FilterNoise::huber_k, false},
     {"filter.outlier_sigma", &FilterNoise::outlier_sigma, true},
     {"filter.outlier_floor_deg", &FilterNoise::outlier_floor_deg, true},
 };
@@ -103,18 +108,36 @@ float pinhole_heading_deg(float col32, float hfov_deg) {
 }
 
 Calibration default_calibration() {
+  // Generated from firmware/calibration/default-56deg.cal (tests/core/test_calibration.cpp
+  // checks that the two agree).
   Calibration c;
   c.hfov_deg = 56.0f;
-  // Heading measures: pinhole angle -> heading, identity with the residual variances
-  // measured by `lrnav calibrate` on the render set (docs/accuracy.md).
-  c[MeasureId::col_entropy] = {1.0f, 0.0f, 36.0f};
-  c[MeasureId::col_symmetry] = {1.0f, 0.0f, 49.0f};
-  c[MeasureId::col_phase] = {1.0f, 0.0f, 9.0f};
-  c[MeasureId::col_vp] = {1.0f, 0.0f, 25.0f};
-  c[MeasureId::col_lights] = {1.0f, 0.0f, 16.0f};
-  c[MeasureId::dist_ttc] = {1.0f, 0.0f, 4.0f};
-  c[MeasureId::dist_jeffrey] = {-20.0f, 12.0f, 16.0f};
-  c[MeasureId::dist_entropy] = {-10.0f, 10.0f, 16.0f};
+  c[MeasureId::col_entropy] = {-8.884221f, 14.265431f, 25747.914f};
+  c.rel_sd[index_of(MeasureId::col_entropy)] = 0.0f;
+  c[MeasureId::col_symmetry] = {-4.86229f, 2.3602812f, 3873.7585f};
+  c.rel_sd[index_of(MeasureId::col_symmetry)] = 0.0f;
+  c[MeasureId::col_phase] = {0.9094432f, 0.058461495f, 2.3069956f};
+  c.rel_sd[index_of(MeasureId::col_phase)] = 0.0f;
+  c[MeasureId::col_vp] = {1.7730832f, -2.1989152f, 212.68474f};
+  c.rel_sd[index_of(MeasureId::col_vp)] = 0.0f;
+  c[MeasureId::col_lights] = {1.0023063f, 0.048238166f, 10.700972f};
+  c.rel_sd[index_of(MeasureId::col_lights)] = 0.0f;
+  c[MeasureId::dist_ttc] = {1.0f, 0.0f, 0.1f};
+  c.rel_sd[index_of(MeasureId::dist_ttc)] = 0.3f;
+  c[MeasureId::dist_jeffrey] = {-608.9665f, 28.457518f, 8350.0f};
+  c.rel_sd[index_of(MeasureId::dist_jeffrey)] = 0.0f;
+  c[MeasureId::dist_entropy] = {-161.11823f, 9.936236f, 8350.0f};
+  c.rel_sd[index_of(MeasureId::dist_entropy)] = 0.0f;
+  c.filter.sigma_u_theta = 0.2f;
+  c.filter.sigma_u_d = 0.005f;
+  c.filter.sigma_w_theta = 2.0f;
+  c.filter.sigma_w_d = 0.1f;
+  c.filter.d0_m = 30.0f;
+  c.filter.sd_theta0 = 10.0f;
+  c.filter.sd_d0 = 10.0f;
+  c.filter.gate_sigma = 0.0f;
+  c.filter.outlier_sigma = 0.5f;
+  c.filter.outlier_floor_deg = 4.0f;
   return c;
 }
 
@@ -149,7 +172,7 @@ Status parse_calibration(const char* text, size_t len, Calibration& out, Calibra
     float v = 0.0f;
     if (!parse_float(val, v)) { err.what = "value is not a finite number"; return Errc::invalid_argument; }
     if (positive && !(v > 0.0f)) { err.what = "value must be positive"; return Errc::invalid_argument; }
-    if ((key == "filter.gate_sigma" || key.ends_with(".rel_sd")) && v < 0.0f) { err.what = "value must not be negative"; return Errc::invalid_argument; }
+    if ((key.starts_with("filter.") || key.ends_with(".rel_sd")) && v < 0.0f) { err.what = "value must not be negative"; return Errc::invalid_argument; }
     if (is_hfov && !(v > 10.0f && v < 170.0f)) { err.what = "hfov_deg must be in (10, 170)"; return Errc::invalid_argument; }
     *target = v;
   }

@@ -1,4 +1,8 @@
-# lrnav_benchmarks: every tests/bench/*.cpp (one file per area) in one Google Benchmark binary.
+# Google Benchmark of every stage of the per-frame path and of the simulator: one executable,
+# lrnav_benchmarks, built from all tests/bench/*.cpp (one file per area). Run it on an idle
+# core, e.g.
+#   taskset -c 1 build/<dir>/tests/bench/lrnav_benchmarks --benchmark_min_time=0.5
+# docs/performance.md and docs/simulation.md record the figures.
 if(LRNAV_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
