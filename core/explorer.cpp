@@ -101,6 +101,9 @@ Status validate(const ExplorerConfig& c, const char** why) {
   else if (!in(c.side_probe_min_end_m, 0.0f, 100.0f)) w = "side_probe_min_end_m must be 0..100";
   else if (!in(c.side_open_drop_bits, 0.0f, 8.0f)) w = "side_open_drop_bits must be 0..8";
   else if (!in(c.side_probe_first_m, 0.0f, 20.0f)) w = "side_probe_first_m must be 0..20";
+  else if (!in(c.side_edge_step_m, 0.0f, 2.0f)) w = "side_edge_step_m must be 0..2";
+  else if (c.side_edge_max_steps < 1 || c.side_edge_max_steps > 50) w = "side_edge_max_steps must be 1..50";
+  else if (!in(c.side_edge_timeout_s, 1.0f, 600.0f)) w = "side_edge_timeout_s must be 1..600";
   else if (!in(c.side_advance_m, 0.0f, 5.0f)) w = "side_advance_m must be 0..5";
   else if (!in(c.side_memory_radius_m, 0.0f, 5.0f)) w = "side_memory_radius_m must be 0..5";
   else if (!in(c.heading_snap_gain, 0.0f, 1.0f)) w = "heading_snap_gain must be 0..1";
@@ -627,6 +630,11 @@ void Explorer::finish_side_probe(const Input& in, float h) {
       advance_sign_ = d == (fwd + 1) % 4 ? 1.0 : -1.0;
       advance_phase_ = 0;
       approach_m_ = static_cast<double>(cfg_.side_advance_m);
+      s_along_ = 0.0;
+      last_open_s_ = 0.0;
+      centre_s_ = 0.0;
+      centre_known_ = false;
+      edge_steps_ = 0;
       // Rotate back to the axis first: from the second side that is +-pi/2.
       start_turn(State::side_advance, side * kPi / 2.0,
                  d == facing ? Reason::second_side_open : Reason::first_side_open, in.t_us);
@@ -718,25 +726,78 @@ Command Explorer::step(const Input& in) {
       break;
     }
     case State::side_advance: {
-      if (advance_phase_ == 0) {
+      // Phases: 0 rotate to the axis, 1 creep one step, 2 rotate to the side and sample,
+      // 3 rotate back to the axis, 4 drive (either way) to the opening's centre.
+      const double tol = static_cast<double>(cfg_.turn_tolerance_deg * kDeg);
+      auto moved = [&] {
+        const double dx = in.odom.x_m - back_x_, dy = in.odom.y_m - back_y_;
+        return std::sqrt(dx * dx + dy * dy);
+      };
+      if (advance_phase_ == 0) axis_goal_ = turn_goal_;  // the corridor axis, in turned_ terms
+      if (advance_phase_ == 0 || advance_phase_ == 3) {
         const double rem = turn_goal_ - turned_;
-        if (std::fabs(rem) < static_cast<double>(cfg_.turn_tolerance_deg * kDeg)) {
-          advance_phase_ = 1;
+        if (std::fabs(rem) < tol) {
           back_x_ = in.odom.x_m;
           back_y_ = in.odom.y_m;
+          if (cfg_.side_edge_step_m <= 0.0f && !centre_known_) {  // no edge search: fixed advance
+            centre_known_ = true;
+            centre_s_ = static_cast<double>(cfg_.side_advance_m);
+          }
+          advance_phase_ = centre_known_ ? 4 : 1;
         } else {
           c = rotate(rem, cfg_.max_turn_dps);
         }
-      } else {
-        const double dx = in.odom.x_m - back_x_, dy = in.odom.y_m - back_y_;
-        if (std::sqrt(dx * dx + dy * dy) >= approach_m_) {
-          start_turn(State::turn, advance_sign_ * kPi / 2.0, Reason::at_opening_centre, t);
+      } else if (advance_phase_ == 1) {
+        if (moved() >= static_cast<double>(cfg_.side_edge_step_m)) {
+          s_along_ += moved();
+          advance_phase_ = 2;
+          sampling_ = false;
+          turn_goal_ = axis_goal_ + advance_sign_ * kPi / 2.0;  // absolute: no error build-up
+        } else {
+          c.v_mps = cfg_.approach_speed_mps;
+          if (p.valid && p.heading_valid) c.w_radps = cfg_.heading_gain * p.heading_deg * kDeg;
+        }
+      } else if (advance_phase_ == 2) {
+        if (!sampling_) {
+          const double rem = turn_goal_ - turned_;
+          if (std::fabs(rem) < tol && std::fabs(in.odom.w_radps) < 5.0f * kDeg) {
+            sampling_ = true;
+            sample_t0_us_ = t;
+            sample_sum_ = 0.0f;
+            sample_n_ = 0;
+          } else {
+            c = rotate(rem, cfg_.max_turn_dps);
+          }
+        } else {
+          if (p.valid) { sample_sum_ += p.entropy; ++sample_n_; }
+          if (static_cast<float>(static_cast<double>(t - sample_t0_us_) * 1e-6) >= cfg_.probe_sample_s) {
+            const float h = sample_n_ > 0 ? sample_sum_ / static_cast<float>(sample_n_) : p.entropy;
+            const bool open = h >= h_axis_ - cfg_.side_open_drop_bits;
+            ++edge_steps_;
+            if (open) last_open_s_ = s_along_;
+            if (!open || edge_steps_ >= cfg_.side_edge_max_steps) {
+              // The opening lies between the wall->open transition (half an interval before
+              // the first open point) and the open->wall one (half a step after the last open
+              // point): the camera's field-of-view bias cancels in the middle.
+              const double near = -0.5 * static_cast<double>(cfg_.side_probe_interval_m);
+              const double far = open ? s_along_ : 0.5 * (last_open_s_ + s_along_);
+              centre_s_ = 0.5 * (near + far);
+              centre_known_ = true;
+            }
+            advance_phase_ = 3;
+            turn_goal_ = axis_goal_;
+          }
+        }
+      } else {  // 4: drive to the centre along the axis
+        const double target = centre_s_ - s_along_;
+        if (moved() >= std::fabs(target) - 0.02) {
+          start_turn(State::turn, advance_sign_ * kPi / 2.0 + (axis_goal_ - turned_), Reason::at_opening_centre, t);
           break;
         }
-        c.v_mps = cfg_.approach_speed_mps;
-        if (p.valid && p.heading_valid) c.w_radps = cfg_.heading_gain * p.heading_deg * kDeg;
+        c.v_mps = target >= 0.0 ? cfg_.approach_speed_mps : -cfg_.approach_speed_mps;
+        if (target >= 0.0 && p.valid && p.heading_valid) c.w_radps = cfg_.heading_gain * p.heading_deg * kDeg;
       }
-      if (elapsed_s(t) > cfg_.turn_timeout_s + cfg_.stop_timeout_s) enter(State::recover, Reason::turn_timeout, t);
+      if (elapsed_s(t) > cfg_.side_edge_timeout_s) enter(State::recover, Reason::turn_timeout, t);
       break;
     }
     case State::probe_first:

@@ -149,7 +149,10 @@ struct ExplorerConfig {
   float side_probe_min_end_m = 3.0f;  // no side probe when the end is closer than this
   float side_probe_first_m = 1.0f;    // extra travel before the first probe in a new corridor
   float side_open_drop_bits = 0.4f;   // side open: H >= H(along the corridor) - this
-  float side_advance_m = 0.5f;        // from the first open probe to the opening's centre
+  float side_advance_m = 0.5f;        // without the edge search: first open probe to the centre
+  float side_edge_step_m = 0.4f;      // edge search: step between probes of the chosen side (0 = off)
+  int side_edge_max_steps = 8;
+  float side_edge_timeout_s = 90.0f;
   float side_memory_radius_m = 0.5f;  // no new probe this close to a point with walls both sides
   uint32_t seed = 0x9e3779b9u;        // tie-breaks between equally taken directions
   float heading_snap_gain = 0.05f;    // odometric heading pulled onto the corridor axes per frame
@@ -310,7 +313,13 @@ class Explorer {
   float h_axis_ = 0.0f;        // entropy facing along the corridor at the probe point
   int place_ = -1;             // memory entry of the current probe point
   double advance_sign_ = 0.0;  // side being approached in side_advance (+1 left, -1 right)
-  int advance_phase_ = 0;      // side_advance: 0 rotate back to the axis, 1 creep
+  int advance_phase_ = 0;      // side_advance phase (see step())
+  double axis_goal_ = 0.0;     // side_advance: the corridor axis as a turned_ value
+  double s_along_ = 0.0;       // side_advance: distance along the axis from the first open point
+  double last_open_s_ = 0.0;
+  double centre_s_ = 0.0;
+  bool centre_known_ = false;
+  int edge_steps_ = 0;
   uint8_t this_open_ = 0;      // open directions found at this probe point
   uint8_t prev_open_ = 0;      // ... and at the previous one on this pass
   std::array<Place, kSidePlaces> places_{};

@@ -519,12 +519,12 @@ TEST(Explorer, SideProbeTakesAnOpeningAtItsCentreOrGoesOn) {
     ++turned;
     EXPECT_TRUE(h.saw(State::probe_second, State::side_advance, Reason::first_side_open) ||
                 h.saw(State::probe_second, State::side_advance, Reason::second_side_open));
-    ASSERT_TRUE(h.run_until(State::turn, 10.0));
+    ASSERT_TRUE(h.run_until(State::turn, 60.0));  // the edge search probes every 0.4 m
     EXPECT_TRUE(h.saw(State::side_advance, State::turn, Reason::at_opening_centre));
     ASSERT_TRUE(h.run_until(State::follow, 10.0));
     EXPECT_NEAR(h.odom.theta_rad, kPi / 2, 6.0 * kDeg);
-    // Within side_interval/2 of the opening's centre (x = 4).
-    EXPECT_NEAR(h.odom.x_m, 4.0, 0.6);
+    // Near the opening's centre (x = 4): the edges are known to half an interval / half a step.
+    EXPECT_NEAR(h.odom.x_m, 4.0, 0.45);
   }
   EXPECT_GT(turned, 0);
   EXPECT_GT(straight, 0);
