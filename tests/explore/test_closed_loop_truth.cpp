@@ -14,7 +14,7 @@
 namespace {
 
 struct Case {
-  const char* world;  // under worlds/
+  const char* world;  // under worlds/, "" = the built-in floor plan
   double minutes;
   uint64_t seed;
   double min_coverage;
@@ -24,9 +24,11 @@ class TruthLoop : public ::testing::TestWithParam<Case> {};
 
 TEST_P(TruthLoop, NoCollisionClearanceAndCoverage) {
   const Case& c = GetParam();
-  lrnav::sim::World w;
+  lrnav::sim::World w = lrnav::sim::default_world();
   std::string err;
-  ASSERT_TRUE(lrnav::sim::load_world_file(std::string(LRNAV_SOURCE_DIR) + "/worlds/" + c.world, w, err).ok()) << err;
+  if (c.world[0] != '\0') {
+    ASSERT_TRUE(lrnav::sim::load_world_file(std::string(LRNAV_SOURCE_DIR) + "/worlds/" + c.world, w, err).ok()) << err;
+  }
   lrnav::test::LoopOptions o;
   o.minutes = c.minutes;
   o.seed = c.seed;
@@ -41,7 +43,8 @@ TEST_P(TruthLoop, NoCollisionClearanceAndCoverage) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Worlds, TruthLoop,
-                         ::testing::Values(Case{"small_t.toml", 30.0, 1, 0.85}, Case{"small_t.toml", 30.0, 3, 0.85},
+                         ::testing::Values(Case{"", 30.0, 2, 0.80}, Case{"", 30.0, 3, 0.80},
+                                           Case{"small_t.toml", 30.0, 1, 0.85}, Case{"small_t.toml", 30.0, 3, 0.85},
                                            Case{"facing_wall.toml", 30.0, 1, 0.85},
                                            Case{"facing_wall.toml", 30.0, 2, 0.85}));
 
