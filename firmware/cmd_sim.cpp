@@ -6,7 +6,7 @@
 //
 // --log writes one CSV row per control tick:
 //   t_s,x_m,z_m,yaw_deg,v_mps,w_dps,state,heading_deg,distance_m,collision,
-//   heading_valid,distance_valid,clearance_m,coverage,cmd_v_mps,cmd_w_dps,faults
+//   heading_valid,distance_valid,clearance_m,coverage,cmd_v_mps,cmd_w_dps,faults,reason
 // x_m, z_m, yaw_deg are the TRUE pose in world coordinates (docs/worlds.md: +x right of the
 // start heading, +z the start heading, yaw positive turning right); v_mps, w_dps the true
 // velocities (w positive turning right, like yaw); heading_deg, distance_m what perception
@@ -75,10 +75,12 @@ void write_log_row(std::FILE* f, const SimSession& s) {
   if (ps.heading_valid) std::fprintf(f, "%.3f", static_cast<double>(ps.heading_deg));
   std::fputc(',', f);
   if (ps.distance_valid) std::fprintf(f, "%.3f", static_cast<double>(ps.distance_m));
-  std::fprintf(f, ",%d,%d,%d,%.4f,%.4f,%.4f,%.3f,%u\n", s.base().in_contact() ? 1 : 0, ps.heading_valid ? 1 : 0,
+  // reason: why the state changed in this tick (the last transition's reason), else empty.
+  const char* reason = t.n_transitions > 0 ? explore::reason_name(t.transitions[t.n_transitions - 1].reason) : "";
+  std::fprintf(f, ",%d,%d,%d,%.4f,%.4f,%.4f,%.3f,%u,%s\n", s.base().in_contact() ? 1 : 0, ps.heading_valid ? 1 : 0,
                ps.distance_valid ? 1 : 0, s.scorer().last_clearance_m(), s.scorer().coverage(),
                static_cast<double>(t.cmd.v_mps), -static_cast<double>(t.cmd.w_radps) * 180.0 / kPi,
-               static_cast<unsigned>(t.faults));
+               static_cast<unsigned>(t.faults), reason);
 }
 
 bool record_frame(const std::string& dir, uint32_t index, const SimSession& s, std::FILE* truth) {
@@ -197,7 +199,7 @@ int cmd_sim(int argc, char** argv) {
       return 2;
     }
     std::fprintf(log_file.f, "t_s,x_m,z_m,yaw_deg,v_mps,w_dps,state,heading_deg,distance_m,collision,"
-                             "heading_valid,distance_valid,clearance_m,coverage,cmd_v_mps,cmd_w_dps,faults\n");
+                             "heading_valid,distance_valid,clearance_m,coverage,cmd_v_mps,cmd_w_dps,faults,reason\n");
   }
   File truth_file;
   std::string frames_dir;
