@@ -7,11 +7,9 @@ build=${1:-build/default}
 command -v clang-tidy >/dev/null || { echo "tidy: clang-tidy not installed, skipped"; exit 77; }
 [ -f "$build/compile_commands.json" ] || { echo "tidy: no $build/compile_commands.json"; exit 1; }
 files=$(ls core/*.cpp core/*/*.cpp 2>/dev/null || true)
-n=0
+n=$(echo "$files" | wc -w)
 status=0
-for f in $files; do
-  n=$((n + 1))
-  clang-tidy --quiet -p "$build" "$f" 2>/dev/null || status=1
-done
+# Two at a time (the machines have two cores); a file with findings prints them.
+echo "$files" | tr ' ' '\n' | xargs -P 2 -I{} sh -c 'clang-tidy --quiet -p "$0" "{}" 2>/dev/null || { echo "tidy: findings in {}"; exit 1; }' "$build" || status=1
 echo "tidy: $n core files checked"
 exit $status
