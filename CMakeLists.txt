@@ -36,7 +36,10 @@ set_target_properties(PkgConfig::TOMLPP PROPERTIES
 
 # Warnings for everything the project writes.
 add_library(lrnav_warnings INTERFACE)
+# -Wno-restrict: GCC 12 reports false positives inside std::string concatenation at -O3
+# (GCC bug 105329), which the Release cross builds use.
 target_compile_options(lrnav_warnings INTERFACE -Wall -Wextra -Wshadow -Wconversion -Wno-sign-conversion
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
   $<$<BOOL:${LRNAV_WERROR}>:-Werror>)
 
 # The repository root is the include root: #include "core/frame.h".
