@@ -10,4 +10,6 @@ if(LRNAV_BUILD_BENCH)
   get_property(LRNAV_DRIVER_LIBS GLOBAL PROPERTY LRNAV_DRIVER_LIBS)
   target_link_libraries(lrnav_benchmarks PRIVATE lrnav_core lrnav_hal ${LRNAV_DRIVER_LIBS} PkgConfig::TURBOJPEG
     lrnav_test_paths benchmark::benchmark_main lrnav_warnings)
+  # Closed-loop benchmarks run the firmware's controller (firmware/sim_session.h).
+  target_link_libraries(lrnav_benchmarks PRIVATE lrnav_firmware)
 endif()
