@@ -11,6 +11,7 @@
 #include "core/calibration.h"
 #include "core/decimate.h"
 #include "core/perception.h"
+#include "firmware/geometry_stage.h"
 
 namespace lrnav::fw {
 
@@ -25,6 +26,10 @@ struct ReplayOptions {
   // and the heading measures lose almost nothing (docs/accuracy.md).
   DecimateMode mode = DecimateMode::area;
   bool quiet = false;  // do not print bad files on stderr
+  // Three-line corridor model (issue 3). floor: the image-floor homography; when invalid it is
+  // built from geometry.camera_height_m, pitch_deg and the perception's hfov.
+  GeometryOptions geometry{};
+  FloorHomography floor{};
 };
 
 struct FrameRecord {
@@ -32,6 +37,8 @@ struct FrameRecord {
   bool read_ok = false;    // the file was read and decoded
   PerceptionOutput out{};
   double proc_us = 0.0;    // time spent in Perception::process
+  NavFrame frame{};        // the decimated frame (for overlays)
+  CorridorGeometry geometry{};  // on a gated frame, from the last processed frame's columns
 };
 
 
