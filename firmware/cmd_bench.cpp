@@ -2,7 +2,7 @@
 // lrnav bench: the per-stage cost of the real per-frame path (issue 7 item 4), beside the
 // dissertation's Table 8.1 (section 8.4: 3.65 ms a fully processed frame, 0.28 ms a gated one).
 //
-//   lrnav bench [--frames DIR] [--json] [--passes N] [--max-frames N]
+//   lrnav bench [--frames DIR | --synthetic] [--json] [--passes N] [--max-frames N]
 //   lrnav bench --callgrind-mode full|gated [--frames DIR] [--count N]
 //
 // Frames: DIR (any size the image reader accepts; decimated from the source size like the
@@ -300,6 +300,7 @@ int cmd_bench(int argc, char** argv) {
   Args a("bench", "[options]");
   a.option("--frames", "DIR", "frames to run (default: drive_00c of the shared render set, else synthetic)");
   a.flag("--json", "print one JSON object instead of the table");
+  a.flag("--synthetic", "use the synthetic frames even when the render set is present");
   a.option("--passes", "N", "passes over the frames", "5");
   a.option("--max-frames", "N", "use at most this many frames of DIR", "200");
   a.option("--callgrind-mode", "full|gated", "only run the per-frame path (for valgrind --tool=callgrind)");
@@ -320,7 +321,11 @@ int cmd_bench(int argc, char** argv) {
     return 2;
   }
 
-  const std::string dir = a.has("--frames") ? a.value("--frames") : default_frames_dir();
+  if (a.has("--synthetic") && a.has("--frames")) {
+    std::fprintf(stderr, "lrnav bench: --synthetic and --frames exclude each other\n");
+    return 2;
+  }
+  const std::string dir = a.has("--frames") ? a.value("--frames") : a.has("--synthetic") ? "" : default_frames_dir();
   std::vector<Source> src;
   std::string what, err;
   if (!load_sources(dir, static_cast<size_t>(max_frames), src, what, err)) {
