@@ -40,7 +40,9 @@ const char* kQuantities[] = {"col_entropy", "col_symmetry", "col_phase", "col_vp
                              "distance",
                              // the measures' pinhole angles before their calibrated models
                              "pinhole_entropy", "pinhole_symmetry", "pinhole_phase", "pinhole_vp",
-                             "pinhole_lights", "lateral", "width"};
+                             "pinhole_lights",
+                             // the three-line model (issue 3)
+                             "lateral", "width"};
 constexpr int kPinholeFirst = 11;
 
 std::string group_of(const std::string& name, const SetMeta& m) {
