@@ -24,6 +24,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -183,13 +184,16 @@ class InsnCounter {
     a.exclude_kernel = 1;
     a.exclude_hv = 1;
     fd_ = static_cast<int>(syscall(SYS_perf_event_open, &a, 0, -1, -1, 0));
+    if (fd_ < 0) why_ = errno == ENOENT || errno == EOPNOTSUPP ? "no hardware instruction counter on this CPU/VM"
+                  : errno == EACCES || errno == EPERM    ? "perf_event_open not permitted (perf_event_paranoid)"
+                                                         : std::strerror(errno);
     if (fd_ >= 0) {
       ioctl(fd_, PERF_EVENT_IOC_RESET, 0);
       ioctl(fd_, PERF_EVENT_IOC_ENABLE, 0);
       if (read_count() == 0) {  // counting but never counts (some VMs): treat as unavailable
         volatile int x = 0;
         for (int i = 0; i < 1000; ++i) x = x + i;
-        if (read_count() == 0) { close(fd_); fd_ = -1; }
+        if (read_count() == 0) { close(fd_); fd_ = -1; why_ = "the instruction counter does not count"; }
       }
     }
   }
@@ -197,6 +201,7 @@ class InsnCounter {
   InsnCounter(const InsnCounter&) = delete;
   InsnCounter& operator=(const InsnCounter&) = delete;
   bool ok() const { return fd_ >= 0; }
+  const char* why() const { return why_; }
   uint64_t read_count() const {
     uint64_t v = 0;
     if (fd_ < 0 || ::read(fd_, &v, sizeof v) != static_cast<ssize_t>(sizeof v)) return 0;
@@ -204,6 +209,7 @@ class InsnCounter {
   }
  private:
   int fd_ = -1;
+  const char* why_ = "";
 };
 
 // ---- statistics ------------------------------------------------------------------------------
@@ -513,7 +519,8 @@ int cmd_bench(int argc, char** argv) {
   }
 
   std::printf("lrnav bench: %zu frames x %ld passes from %s\n", frames.size(), passes, what.c_str());
-  std::printf("instructions: %s\n\n", ic.ok() ? "CPU counter (perf_event_open, user space)" : "n/a (perf_event_open not permitted)");
+  std::printf("instructions: %s%s%s\n\n", ic.ok() ? "CPU counter (perf_event_open, user space)" : "n/a (",
+              ic.ok() ? "" : ic.why(), ic.ok() ? "" : "; see tests/budget for callgrind counts)");
   std::printf("%-44s %9s %9s %9s | %-34s %8s %9s\n", "stage", "median us", "p99 us", "insn", "Table 8.1 (2011)", "ms",
               "speed-up");
   const auto line = [&](const Stage& s) {
