@@ -1,0 +1,856 @@
+// SPDX-License-Identifier: MIT
+#include "core/explorer.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace lrnav::explore {
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+constexpr float kDeg = static_cast<float>(kPi / 180.0);
+
+float clampf(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
+bool in(float v, float lo, float hi) { return std::isfinite(v) && v >= lo && v <= hi; }
+}  // namespace
+
+double wrap_pi(double a) {
+  if (!std::isfinite(a)) return 0.0;
+  a = std::fmod(a + kPi, 2.0 * kPi);
+  if (a < 0.0) a += 2.0 * kPi;
+  return a - kPi;
+}
+
+const char* state_name(State s) {
+  switch (s) {
+    case State::startup: return "startup";
+    case State::follow: return "follow";
+    case State::approach: return "approach";
+    case State::stop_at_end: return "stop_at_end";
+    case State::side_stop: return "side_stop";
+    case State::side_advance: return "side_advance";
+    case State::probe_first: return "probe_first";
+    case State::probe_second: return "probe_second";
+    case State::scan: return "scan";
+    case State::turn: return "turn";
+    case State::turn_around: return "turn_around";
+    case State::recover: return "recover";
+    case State::back_off: return "back_off";
+  }
+  return "unknown";
+}
+
+const char* reason_name(Reason r) {
+  switch (r) {
+    case Reason::none: return "none";
+    case Reason::perception_ready: return "perception_ready";
+    case Reason::startup_timeout: return "startup_timeout";
+    case Reason::started_at_end: return "started_at_end";
+    case Reason::end_detected: return "end_detected";
+    case Reason::at_turn_point: return "at_turn_point";
+    case Reason::stopped: return "stopped";
+    case Reason::first_side_open: return "first_side_open";
+    case Reason::first_side_closed: return "first_side_closed";
+    case Reason::second_side_open: return "second_side_open";
+    case Reason::dead_end: return "dead_end";
+    case Reason::scan_classified: return "scan_classified";
+    case Reason::scan_best_entropy: return "scan_best_entropy";
+    case Reason::turn_done: return "turn_done";
+    case Reason::turn_timeout: return "turn_timeout";
+    case Reason::facing_wall: return "facing_wall";
+    case Reason::too_close_to_wall: return "too_close_to_wall";
+    case Reason::perception_invalid: return "perception_invalid";
+    case Reason::stalled: return "stalled";
+    case Reason::recovered_stop: return "recovered_stop";
+    case Reason::backed_off: return "backed_off";
+    case Reason::probe_point: return "probe_point";
+    case Reason::go_straight: return "go_straight";
+    case Reason::at_opening_centre: return "at_opening_centre";
+  }
+  return "unknown";
+}
+
+Status validate(const ExplorerConfig& c, const char** why) {
+  const char* w = nullptr;
+  if (!in(c.max_speed_mps, 0.01f, 2.0f)) w = "max_speed_mps must be 0.01..2";
+  else if (!in(c.max_turn_dps, 1.0f, 300.0f)) w = "max_turn_dps must be 1..300";
+  else if (!in(c.accel_mps2, 0.01f, 10.0f)) w = "accel_mps2 must be 0.01..10";
+  else if (!in(c.turn_accel_dps2, 1.0f, 2000.0f)) w = "turn_accel_dps2 must be 1..2000";
+  else if (!in(c.heading_gain, 0.0f, 20.0f)) w = "heading_gain must be 0..20";
+  else if (!in(c.lateral_gain, 0.0f, 10.0f)) w = "lateral_gain must be 0..10";
+  else if (!in(c.max_lateral_heading_deg, 0.0f, 45.0f)) w = "max_lateral_heading_deg must be 0..45";
+  else if (!in(c.stop_distance_m, 0.3f, 10.0f)) w = "stop_distance_m must be 0.3..10";
+  else if (!in(c.turn_distance_m, 0.3f, 10.0f)) w = "turn_distance_m must be 0.3..10";
+  else if (!in(c.approach_speed_mps, 0.01f, c.max_speed_mps)) w = "approach_speed_mps must be 0.01..max_speed_mps";
+  else if (!in(c.slow_zone_m, 0.0f, 20.0f)) w = "slow_zone_m must be 0..20";
+  else if (!in(c.min_speed_frac, 0.0f, 1.0f)) w = "min_speed_frac must be 0..1";
+  else if (!in(c.align_heading_deg, 1.0f, 90.0f)) w = "align_heading_deg must be 1..90";
+  else if (c.end_confirm_frames < 1 || c.end_confirm_frames > 100) w = "end_confirm_frames must be 1..100";
+  else if (!in(c.follow_settle_s, 0.0f, 10.0f)) w = "follow_settle_s must be 0..10";
+  else if (!in(c.too_close_m, 0.0f, c.stop_distance_m)) w = "too_close_m must be 0..stop_distance_m";
+  else if (!in(c.side_clearance_m, 0.0f, 2.0f)) w = "side_clearance_m must be 0..2";
+  else if (!in(c.robot_half_width_m, 0.05f, 1.0f)) w = "robot_half_width_m must be 0.05..1";
+  else if (!in(c.invalid_stop_s, 0.0f, 10.0f)) w = "invalid_stop_s must be 0..10";
+  else if (!in(c.invalid_recover_s, c.invalid_stop_s, 60.0f)) w = "invalid_recover_s must be invalid_stop_s..60";
+  else if (!in(c.stopped_speed_mps, 0.001f, 0.5f)) w = "stopped_speed_mps must be 0.001..0.5";
+  else if (!in(c.stop_timeout_s, 0.1f, 30.0f)) w = "stop_timeout_s must be 0.1..30";
+  else if (!in(c.probe_sample_s, 0.0f, 10.0f)) w = "probe_sample_s must be 0..10";
+  else if (!in(c.open_fraction, 0.0f, 1.0f)) w = "open_fraction must be 0..1";
+  else if (!in(c.open_min_gain_bits, 0.0f, 8.0f)) w = "open_min_gain_bits must be 0..8";
+  else if (!in(c.side_probe_interval_m, 0.0f, 100.0f)) w = "side_probe_interval_m must be 0..100";
+  else if (!in(c.side_probe_min_end_m, 0.0f, 100.0f)) w = "side_probe_min_end_m must be 0..100";
+  else if (!in(c.side_open_drop_bits, 0.0f, 8.0f)) w = "side_open_drop_bits must be 0..8";
+  else if (!in(c.side_probe_first_m, 0.0f, 20.0f)) w = "side_probe_first_m must be 0..20";
+  else if (!in(c.side_advance_m, 0.0f, 5.0f)) w = "side_advance_m must be 0..5";
+  else if (!in(c.side_memory_radius_m, 0.0f, 5.0f)) w = "side_memory_radius_m must be 0..5";
+  else if (!in(c.heading_snap_gain, 0.0f, 1.0f)) w = "heading_snap_gain must be 0..1";
+  else if (!in(c.heading_agree_deg, 0.5f, 45.0f)) w = "heading_agree_deg must be 0.5..45";
+  else if (!in(c.heading_trust_s, 0.0f, 30.0f)) w = "heading_trust_s must be 0..30";
+  else if (c.heading_resync_frames < 1 || c.heading_resync_frames > 10000) w = "heading_resync_frames must be 1..10000";
+  else if (!in(c.turn_tolerance_deg, 0.1f, 30.0f)) w = "turn_tolerance_deg must be 0.1..30";
+  else if (!in(c.turn_gain, 0.1f, 20.0f)) w = "turn_gain must be 0.1..20";
+  else if (!in(c.min_turn_dps, 0.0f, c.max_turn_dps)) w = "min_turn_dps must be 0..max_turn_dps";
+  else if (!in(c.turn_timeout_s, 0.5f, 120.0f)) w = "turn_timeout_s must be 0.5..120";
+  else if (!in(c.scan_turn_dps, 1.0f, c.max_turn_dps)) w = "scan_turn_dps must be 1..max_turn_dps";
+  else if (!in(c.scan_step_deg, 1.0f, 30.0f)) w = "scan_step_deg must be 1..30";
+  else if (!in(c.scan_timeout_s, 1.0f, 600.0f)) w = "scan_timeout_s must be 1..600";
+  else if (!in(c.stall_speed_mps, 0.0f, 0.5f)) w = "stall_speed_mps must be 0..0.5";
+  else if (!in(c.stall_time_s, 0.1f, 30.0f)) w = "stall_time_s must be 0.1..30";
+  else if (!in(c.back_off_m, 0.0f, 2.0f)) w = "back_off_m must be 0..2";
+  else if (!in(c.back_off_speed_mps, 0.01f, c.max_speed_mps)) w = "back_off_speed_mps must be 0.01..max_speed_mps";
+  else if (!in(c.back_off_timeout_s, 0.1f, 60.0f)) w = "back_off_timeout_s must be 0.1..60";
+  else if (!in(c.startup_timeout_s, 0.1f, 600.0f)) w = "startup_timeout_s must be 0.1..600";
+  else if (c.startup_valid_frames < 1 || c.startup_valid_frames > 1000) w = "startup_valid_frames must be 1..1000";
+  if (why != nullptr) *why = w != nullptr ? w : "";
+  return w != nullptr ? Status(Errc::invalid_argument) : Status();
+}
+
+Status Explorer::init(const ExplorerConfig& cfg) {
+  if (Status s = validate(cfg, nullptr); !s) return s;
+  cfg_ = cfg;
+  next_left_first_ = cfg.probe_left_first;
+  reset(0);
+  return {};
+}
+
+void Explorer::reset(int64_t t_us) {
+  state_ = State::startup;
+  last_reason_ = Reason::none;
+  state_t0_us_ = t_us;
+  last_t_us_ = -1;
+  cmd_ = {};
+  stats_ = {};
+  stats_.state_entries[static_cast<int>(State::startup)] = 1;
+  end_frames_ = 0;
+  valid_frames_ = 0;
+  last_valid_us_ = t_us;
+  stall_since_us_ = -1;
+  has_corridor_h_ = false;
+  h_corridor_ = h_wall_ = 0.0f;
+  from_stall_ = false;
+  next_left_first_ = cfg_.probe_left_first;
+  ring_head_ = ring_count_ = 0;
+  scan_n_ = 0;
+  est_x_ = est_y_ = theta_off_ = 0.0;
+  have_axis_ = false;
+  agree_frames_ = disagree_frames_ = 0;
+  have_theta_ = false;
+  travelled_ = 0.0;
+  mid_probe_ = false;
+  prev_open_ = this_open_ = 0;
+  n_places_ = 0;
+  place_ = -1;
+  rng_ = cfg_.seed;
+}
+
+float Explorer::scan_entropy(int i) const {
+  if (i < 0 || i >= scan_n_) return 0.0f;
+  return scan_mean_[static_cast<size_t>(i)];
+}
+
+bool Explorer::pop_transition(Transition& out) {
+  if (ring_count_ == 0) return false;
+  out = ring_[static_cast<size_t>(ring_head_)];
+  ring_head_ = (ring_head_ + 1) % kTransitionRing;
+  --ring_count_;
+  return true;
+}
+
+void Explorer::enter(State s, Reason r, int64_t t_us) {
+  Transition tr{t_us, state_, s, r};
+  if (ring_count_ == kTransitionRing) {  // full: drop the oldest
+    ring_head_ = (ring_head_ + 1) % kTransitionRing;
+    --ring_count_;
+    ++stats_.dropped_transitions;
+  }
+  ring_[static_cast<size_t>((ring_head_ + ring_count_) % kTransitionRing)] = tr;
+  ++ring_count_;
+  ++stats_.transitions;
+  ++stats_.state_entries[static_cast<int>(s)];
+  state_ = s;
+  last_reason_ = r;
+  state_t0_us_ = t_us;
+  end_frames_ = 0;
+  stall_since_us_ = -1;
+  if (s == State::follow) {
+    last_valid_us_ = t_us;      // the invalid-perception timer restarts in a new corridor
+    const bool same_corridor = r == Reason::go_straight;
+    // In a new corridor the first side probe waits until the robot is clear of the junction
+    // it came from (rotating in place near its corners risks the footprint).
+    travelled_ = same_corridor ? 0.0 : -static_cast<double>(cfg_.side_probe_first_m);
+    if (!same_corridor) {
+      corridor_fresh_ = true;   // the next settled sample restarts the corridor entropy
+      prev_open_ = 0;
+    }
+    mid_probe_ = false;
+  }
+  if (s == State::recover) ++stats_.recoveries;
+}
+
+float Explorer::elapsed_s(int64_t t_us) const {
+  return static_cast<float>(static_cast<double>(t_us - state_t0_us_) * 1e-6);
+}
+
+void Explorer::start_turn(State s, double delta_ccw_rad, Reason r, int64_t t_us) {
+  turn_goal_ = delta_ccw_rad;
+  turned_ = 0.0;
+  sampling_ = false;
+  enter(s, r, t_us);
+}
+
+void Explorer::start_scan(Reason r, int64_t t_us) {
+  scan_n_ = static_cast<int>(std::ceil(360.0f / cfg_.scan_step_deg - 1e-3f));
+  if (scan_n_ > kScanBins) scan_n_ = kScanBins;
+  for (int i = 0; i < scan_n_; ++i) {
+    scan_sum_[static_cast<size_t>(i)] = 0.0f;
+    scan_cnt_[static_cast<size_t>(i)] = 0;
+    scan_mean_[static_cast<size_t>(i)] = 0.0f;
+  }
+  turned_ = 0.0;
+  ++stats_.scans;
+  enter(State::scan, r, t_us);
+}
+
+// Velocity to rotate the remaining angle (CCW radians).
+Command Explorer::rotate(double remaining, float max_dps) const {
+  const float max_w = max_dps * kDeg;
+  float w = clampf(cfg_.turn_gain * static_cast<float>(remaining), -max_w, max_w);
+  const float min_w = cfg_.min_turn_dps * kDeg;
+  if (std::fabs(w) < min_w) w = remaining >= 0.0 ? min_w : -min_w;
+  return {0.0f, w};
+}
+
+float Explorer::side_threshold() const {
+  if (has_corridor_h_ && h_corridor_ - h_wall_ >= cfg_.open_min_gain_bits)
+    return h_wall_ + cfg_.open_fraction * (h_corridor_ - h_wall_);
+  return h_wall_ + cfg_.open_min_gain_bits;
+}
+
+bool Explorer::side_open(float h) const {
+  return h >= side_threshold() && h - h_wall_ >= cfg_.open_min_gain_bits;
+}
+
+Command Explorer::limit(Command c, float dt) {
+  const float vmax = cfg_.max_speed_mps;
+  const float wmax = cfg_.max_turn_dps * kDeg;
+  c.v_mps = clampf(std::isfinite(c.v_mps) ? c.v_mps : 0.0f, -vmax, vmax);
+  c.w_radps = clampf(std::isfinite(c.w_radps) ? c.w_radps : 0.0f, -wmax, wmax);
+  if (dt > 0.0f) {
+    // Braking is allowed twice the acceleration.
+    const bool braking_v = std::fabs(c.v_mps) < std::fabs(cmd_.v_mps);
+    const float dv = cfg_.accel_mps2 * dt * (braking_v ? 2.0f : 1.0f);
+    c.v_mps = clampf(c.v_mps, cmd_.v_mps - dv, cmd_.v_mps + dv);
+    const bool braking_w = std::fabs(c.w_radps) < std::fabs(cmd_.w_radps);
+    const float dw = cfg_.turn_accel_dps2 * kDeg * dt * (braking_w ? 2.0f : 1.0f);
+    c.w_radps = clampf(c.w_radps, cmd_.w_radps - dw, cmd_.w_radps + dw);
+  }
+  return c;
+}
+
+Command Explorer::follow(const Input& in) {
+  const Percept& p = in.percept;
+  const int64_t t = in.t_us;
+  const bool same_corridor = last_reason_ == Reason::go_straight;
+  const bool settling = elapsed_s(t) < (same_corridor ? 0.3f * cfg_.follow_settle_s : cfg_.follow_settle_s);
+  const bool usable = p.valid && p.heading_valid;
+  if (!usable) {
+    const float inv = static_cast<float>(static_cast<double>(t - last_valid_us_) * 1e-6);
+    if (inv > cfg_.invalid_recover_s) {
+      enter(State::recover, Reason::perception_invalid, t);
+      return {};
+    }
+    if (inv > cfg_.invalid_stop_s) return {};
+    return {cmd_.v_mps, 0.0f};  // coast on the last speed for a moment
+  }
+  // Entropy facing down this corridor: the reference for "open" at its end.
+  if (!settling && std::fabs(p.heading_deg) < 10.0f) {
+    if (corridor_fresh_) {
+      h_corridor_ = p.entropy;
+      corridor_fresh_ = false;
+      has_corridor_h_ = true;
+    } else if (p.entropy > h_corridor_) {
+      h_corridor_ = p.entropy;
+    }
+  }
+  if (!settling) {
+    if (p.distance_valid && p.distance_m <= cfg_.stop_distance_m) ++end_frames_;
+    else end_frames_ = 0;
+    if (end_frames_ >= cfg_.end_confirm_frames) {
+      if (p.distance_m < cfg_.too_close_m) {
+        enter(State::recover, Reason::facing_wall, t);
+      } else {
+        ++stats_.ends;
+        approach_m_ = static_cast<double>(p.distance_m - cfg_.turn_distance_m);
+        back_x_ = in.odom.x_m;
+        back_y_ = in.odom.y_m;
+        if (approach_m_ > 0.02) {
+          enter(State::approach, Reason::end_detected, t);
+          return {cmd_.v_mps, 0.0f};
+        }
+        enter(State::stop_at_end, Reason::end_detected, t);
+      }
+      return {};
+    }
+    if (p.lateral_valid && p.width_m > 0.0f) {
+      const float clearance = 0.5f * p.width_m - std::fabs(p.lateral_m) - cfg_.robot_half_width_m;
+      if (clearance < cfg_.side_clearance_m) {
+        enter(State::recover, Reason::too_close_to_wall, t);
+        return {};
+      }
+    }
+  }
+  if (!settling && side_probe_point(in)) return {};
+  float target_deg = 0.0f;
+  if (p.lateral_valid)
+    target_deg = -clampf(cfg_.lateral_gain * p.lateral_m / kDeg, -cfg_.max_lateral_heading_deg,
+                         cfg_.max_lateral_heading_deg);
+  // Heading to steer on: the perception's filtered heading, unless (fuse_odometry) it
+  // disagrees with the odometric heading against the corridor axis of the snapped frame by
+  // more than heading_agree_deg: then the odometric one (a burst of wrong estimates near a
+  // junction must not steer the robot into a wall). Agreeing estimates keep the snapped
+  // frame aligned (update_pose).
+  float heading_deg = p.heading_deg;
+  // Just after a turn the odometry carries the turn's scale error: the perception leads.
+  const bool fresh_corridor = elapsed_s(t) < cfg_.follow_settle_s + cfg_.heading_trust_s;
+  if (cfg_.fuse_odometry && have_axis_ && !fresh_corridor &&
+      !(std::fabs(p.heading_deg - odo_heading_deg()) < cfg_.heading_agree_deg)) {
+    if (++disagree_frames_ > cfg_.heading_resync_frames) {
+      // A lasting disagreement: the odometric frame is wrong, not the perception. Re-sync.
+      theta_off_ = wrap_pi(theta_off_ + static_cast<double>((odo_heading_deg() - p.heading_deg) * kDeg));
+      disagree_frames_ = 0;
+    } else {
+      heading_deg = odo_heading_deg();  // an outlier (or garbage): hold the odometric heading
+      ++stats_.heading_outliers;
+    }
+  } else {
+    disagree_frames_ = 0;
+  }
+  const float err_deg = heading_deg - target_deg;
+  Command c;
+  c.w_radps = cfg_.heading_gain * err_deg * kDeg;  // turned right -> turn left (CCW)
+  float frac = 1.0f;
+  if (p.distance_valid && cfg_.slow_zone_m > 0.0f)
+    frac = clampf((p.distance_m - cfg_.stop_distance_m) / cfg_.slow_zone_m, cfg_.min_speed_frac, 1.0f);
+  if (settling) frac = std::fmin(frac, 0.5f);
+  const float align = 1.0f - std::fabs(err_deg) / cfg_.align_heading_deg;
+  c.v_mps = cfg_.max_speed_mps * frac * clampf(align, 0.0f, 1.0f);
+  return c;
+}
+
+void Explorer::finish_probe_side(const Input& in) {
+  const float h = sample_n_ > 0 ? sample_sum_ / static_cast<float>(sample_n_) : in.percept.entropy;
+  if (mid_probe_) {
+    finish_side_probe(in, h);
+    return;
+  }
+  const double side = left_first_ ? 1.0 : -1.0;  // CCW sign of the first side
+  if (state_ == State::probe_first) {
+    h_first_ = h;
+    if (side_open(h)) {
+      ++stats_.turns;
+      enter(State::follow, Reason::first_side_open, in.t_us);
+    } else {
+      start_turn(State::probe_second, -side * kPi, Reason::first_side_closed, in.t_us);
+    }
+    return;
+  }
+  h_second_ = h;
+  if (side_open(h)) {
+    ++stats_.turns;
+    enter(State::follow, Reason::second_side_open, in.t_us);
+  } else {
+    ++stats_.dead_ends;
+    start_turn(State::turn_around, -side * kPi / 2.0, Reason::dead_end, in.t_us);
+  }
+}
+
+void Explorer::finish_scan(const Input& in) {
+  const int n = scan_n_;
+  // Mean per bin; a bin no frame fell in takes the previous one (the first takes the last).
+  int last_filled = -1;
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<size_t>(i);
+    if (scan_cnt_[k] > 0) {
+      scan_mean_[k] = scan_sum_[k] / static_cast<float>(scan_cnt_[k]);
+      last_filled = i;
+    }
+  }
+  if (last_filled < 0) {  // no valid frame in the whole turn
+    enter(State::recover, Reason::perception_invalid, in.t_us);
+    return;
+  }
+  float prev = scan_mean_[static_cast<size_t>(last_filled)];
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<size_t>(i);
+    if (scan_cnt_[k] > 0) prev = scan_mean_[k];
+    else scan_mean_[k] = prev;
+  }
+  const float step = cfg_.scan_step_deg;
+  auto bin_of = [&](float cw_deg) {
+    int b = static_cast<int>(std::lround(cw_deg / step));
+    b %= n;
+    if (b < 0) b += n;
+    return b;
+  };
+  // Mean entropy over +-half_deg around a clockwise angle.
+  auto around = [&](float cw_deg, float half_deg) {
+    const int r = static_cast<int>(half_deg / step);
+    float s = 0.0f;
+    for (int d = -r; d <= r; ++d) s += scan_mean_[static_cast<size_t>(bin_of(cw_deg + static_cast<float>(d) * step))];
+    return s / static_cast<float>(2 * r + 1);
+  };
+  // The robot is past the full turn by (-turned_ - 2 pi): count that overshoot in.
+  const double overshoot_cw = -turned_ - 2.0 * kPi;
+  auto turn_to_cw = [&](float cw_deg, Reason r) {
+    double delta = wrap_pi(-(static_cast<double>(cw_deg) * static_cast<double>(kDeg) - overshoot_cw));
+    if (cfg_.scan_snap_to_axes && have_axis_) {  // corridors meet at right angles
+      const double target = pose_theta() + delta;
+      delta += wrap_pi(std::round(target / (kPi / 2.0)) * (kPi / 2.0) - target);
+    }
+    start_turn(State::turn, delta, r, in.t_us);
+  };
+
+  if (scan_for_junction_) {
+    // At the end of a corridor: 0 = the end wall, 90 = right, 180 = where we came from,
+    // 270 = left (clockwise from the stop heading).
+    h_wall_ = around(0.0f, 10.0f);
+    const bool left_pref = next_left_first_;
+    next_left_first_ = !next_left_first_;
+    const float first = left_pref ? 270.0f : 90.0f;
+    const float second = left_pref ? 90.0f : 270.0f;
+    if (cfg_.classify != nullptr) {
+      std::array<float, 4> open{};
+      int n_open = 0;
+      if (cfg_.classify(cfg_.classify_ctx, scan_mean_.data(), n, step, open, n_open) && n_open >= 0 &&
+          n_open <= 4) {
+        // The open direction closest to the preferred side, excluding the way back.
+        int best = -1;
+        float best_d = 1e9f;
+        for (int i = 0; i < n_open; ++i) {
+          const float a = std::fmod(std::fmod(open[static_cast<size_t>(i)], 360.0f) + 360.0f, 360.0f);
+          if (std::fabs(a - 180.0f) < 45.0f) continue;
+          float d = std::fabs(a - first);
+          if (d > 180.0f) d = 360.0f - d;
+          if (d < best_d) { best_d = d; best = i; }
+        }
+        if (best >= 0) {
+          ++stats_.turns;
+          turn_to_cw(open[static_cast<size_t>(best)], Reason::scan_classified);
+        } else {
+          ++stats_.dead_ends;
+          start_turn(State::turn_around, kPi, Reason::dead_end, in.t_us);
+        }
+        return;
+      }
+    }
+    const float h1 = around(first, 10.0f), h2 = around(second, 10.0f);
+    if (side_open(h1) || side_open(h2)) {
+      ++stats_.turns;
+      turn_to_cw(side_open(h1) ? first : second, Reason::scan_best_entropy);
+    } else {
+      ++stats_.dead_ends;
+      start_turn(State::turn_around, kPi, Reason::dead_end, in.t_us);
+    }
+    return;
+  }
+  // Recovery: head for the highest (smoothed) entropy; on a plateau, for its middle.
+  float best_h = -1.0f;
+  for (int i = 0; i < n; ++i) best_h = std::fmax(best_h, around(static_cast<float>(i) * step, 2.0f * step));
+  const float tie = best_h - 0.01f * std::fabs(best_h) - 1e-6f;
+  int best_start = 0, best_len = 0;
+  for (int i = 0; i < n; ++i) {  // longest circular run of bins at the maximum
+    if (around(static_cast<float>(i) * step, 2.0f * step) < tie) continue;
+    if (i > 0 && around(static_cast<float>(i - 1) * step, 2.0f * step) >= tie) continue;  // not a run start
+    int len = 0;
+    while (len < n && around(static_cast<float>(i + len) * step, 2.0f * step) >= tie) ++len;
+    if (len > best_len) { best_len = len; best_start = i; }
+  }
+  if (best_len == 0) best_len = 1;
+  const float best_cw = (static_cast<float>(best_start) + 0.5f * static_cast<float>(best_len - 1)) * step;
+  turn_to_cw(best_cw, Reason::scan_best_entropy);
+}
+
+float Explorer::odo_heading_deg() const {
+  const double th = pose_theta();
+  const double axis = std::round(th / (kPi / 2.0)) * (kPi / 2.0);
+  return static_cast<float>(wrap_pi(axis - th) / static_cast<double>(kDeg));  // > 0: right of the axis
+}
+
+int Explorer::dir_index(double theta) const {
+  const long k = std::lround(theta / (kPi / 2.0));
+  return static_cast<int>(((k % 4) + 4) % 4);
+}
+
+void Explorer::update_pose(const Input& in) {
+  const double dx = in.odom.x_m - odo_x_, dy = in.odom.y_m - odo_y_;
+  odo_x_ = in.odom.x_m;
+  odo_y_ = in.odom.y_m;
+  if (!have_theta_) return;  // first step: nothing to integrate
+  double ds = std::sqrt(dx * dx + dy * dy);
+  if (!std::isfinite(ds) || ds > 1.0) ds = 0.0;  // odometry reset or garbage
+  if (in.odom.v_mps < 0.0f) ds = -ds;
+  const double th = pose_theta();
+  est_x_ += ds * std::cos(th);
+  est_y_ += ds * std::sin(th);
+  const Percept& p = in.percept;
+  if (state_ == State::follow) {
+    travelled_ += std::fabs(ds);
+    // Corridors meet at right angles: pull the odometric heading onto the nearest axis.
+    // Only estimates that agree with odometry within heading_agree_deg pull it.
+    const float e = elapsed_s(in.t_us);
+    const bool fresh_corridor = e < cfg_.follow_settle_s + cfg_.heading_trust_s;
+    if (p.valid && p.heading_valid && std::fabs(p.heading_deg) < 10.0f && e >= cfg_.follow_settle_s &&
+        (!have_axis_ || fresh_corridor || std::fabs(p.heading_deg - odo_heading_deg()) < cfg_.heading_agree_deg)) {
+      const double axis = th + static_cast<double>(p.heading_deg * kDeg);
+      const double nearest = std::round(axis / (kPi / 2.0)) * (kPi / 2.0);
+      const double gain = static_cast<double>(cfg_.heading_snap_gain) * (fresh_corridor ? 3.0 : 1.0);
+      theta_off_ = wrap_pi(theta_off_ + (gain > 1.0 ? 1.0 : gain) * wrap_pi(nearest - axis));
+      if (++agree_frames_ >= 5) have_axis_ = true;
+    }
+  }
+}
+
+int Explorer::find_place(double x, double y, double radius, bool with_open) const {
+  int best = -1;
+  double best_d = radius * radius;
+  for (int i = 0; i < n_places_; ++i) {
+    const Place& pl = places_[static_cast<size_t>(i)];
+    if (with_open && pl.open == 0) continue;
+    const double dx = x - pl.x, dy = y - pl.y, d = dx * dx + dy * dy;
+    if (d <= best_d) { best_d = d; best = i; }
+  }
+  return best;
+}
+
+// Least-taken direction among straight on and the open sides (never back); ties at random.
+int Explorer::choose_direction(const Place& pl, int fwd) {
+  int best[3];
+  int nb = 0;
+  int best_count = 1 << 30;
+  const int cand[3] = {fwd, (fwd + 1) % 4, (fwd + 3) % 4};
+  for (int i = 0; i < 3; ++i) {
+    const int d = cand[i];
+    if (i > 0 && (pl.open & (1u << d)) == 0) continue;
+    const int c = pl.taken[static_cast<size_t>(d)];
+    if (c < best_count) { best_count = c; nb = 0; }
+    if (c == best_count) best[nb++] = d;
+  }
+  rng_ = rng_ * 1664525u + 1013904223u;
+  return best[(rng_ >> 16) % static_cast<uint32_t>(nb)];
+}
+
+bool Explorer::side_probe_point(const Input& in) {
+  const Percept& p = in.percept;
+  if (cfg_.side_probe_interval_m <= 0.0f) return false;
+  if (p.distance_valid && p.distance_m < cfg_.side_probe_min_end_m) return false;
+  if (travelled_ < static_cast<double>(cfg_.side_probe_interval_m)) return false;
+  travelled_ = 0.0;
+  // Probed here before and both sides were walls: no need to stop again.
+  const int k = find_place(est_x_, est_y_, static_cast<double>(cfg_.side_memory_radius_m), false);
+  if (k >= 0 && places_[static_cast<size_t>(k)].open == 0 && places_[static_cast<size_t>(k)].probed != 0) {
+    ++stats_.memory_hits;
+    prev_open_ = 0;
+    return false;
+  }
+  int slot = k;
+  if (slot < 0) {
+    if (n_places_ >= kSidePlaces) return false;  // memory full: no more side probes
+    slot = n_places_++;
+    places_[static_cast<size_t>(slot)] = Place{static_cast<float>(est_x_), static_cast<float>(est_y_), 0, 0, {}};
+  }
+  place_ = slot;
+  ++stats_.side_probes;
+  enter(State::side_stop, Reason::probe_point, in.t_us);
+  return true;
+}
+
+void Explorer::finish_side_probe(const Input& in, float h) {
+  const double side = left_first_ ? 1.0 : -1.0;
+  const bool open = h >= h_axis_ - cfg_.side_open_drop_bits;
+  Place& pl = places_[static_cast<size_t>(place_)];
+  const int facing = dir_index(pose_theta());
+  pl.probed = static_cast<uint8_t>(pl.probed | (1u << facing));
+  if (open) pl.open = static_cast<uint8_t>(pl.open | (1u << facing));
+  else pl.open = static_cast<uint8_t>(pl.open & ~(1u << facing));
+  if (state_ == State::probe_first) {
+    this_open_ = open ? static_cast<uint8_t>(1u << facing) : 0;
+    start_turn(State::probe_second, -side * kPi, open ? Reason::first_side_open : Reason::first_side_closed, in.t_us);
+    return;
+  }
+  if (open) this_open_ = static_cast<uint8_t>(this_open_ | (1u << facing));
+  // Openings seen for the first time on this pass (the previous probe point showed a wall
+  // there): the robot is within side_probe_interval_m past the opening's near edge, so its
+  // centre lies about side_advance_m further on. An opening already seen at the previous
+  // point was decided there.
+  const uint8_t fresh = static_cast<uint8_t>(this_open_ & ~prev_open_);
+  prev_open_ = this_open_;
+  const int fwd = (facing + (left_first_ ? 1 : 3)) % 4;  // facing the second side
+  if (fresh != 0) {
+    // Choice statistics are kept at the opening's estimated centre.
+    const double ax = static_cast<double>(fwd) * kPi / 2.0;  // in the snapped frame
+    const double cx = static_cast<double>(pl.x) + cfg_.side_advance_m * std::cos(ax);
+    const double cy = static_cast<double>(pl.y) + cfg_.side_advance_m * std::sin(ax);
+    int ck = find_place(cx, cy, 1.0, true);
+    if (ck < 0 && n_places_ < kSidePlaces) {
+      ck = n_places_++;
+      places_[static_cast<size_t>(ck)] = Place{static_cast<float>(cx), static_cast<float>(cy), fresh, 0, {}};
+    }
+    Place tmp{};
+    Place& c = ck >= 0 ? places_[static_cast<size_t>(ck)] : tmp;
+    c.open = static_cast<uint8_t>(c.open | fresh);
+    Place options = c;
+    options.open = fresh;
+    const int d = choose_direction(options, fwd);
+    ++c.taken[static_cast<size_t>(d)];
+    if (d != fwd) {
+      ++stats_.side_turns;
+      advance_sign_ = d == (fwd + 1) % 4 ? 1.0 : -1.0;
+      advance_phase_ = 0;
+      approach_m_ = static_cast<double>(cfg_.side_advance_m);
+      // Rotate back to the axis first: from the second side that is +-pi/2.
+      start_turn(State::side_advance, side * kPi / 2.0,
+                 d == facing ? Reason::second_side_open : Reason::first_side_open, in.t_us);
+      return;
+    }
+  }
+  start_turn(State::turn, side * kPi / 2.0, Reason::go_straight, in.t_us);
+}
+
+Command Explorer::step(const Input& in) {
+  const int64_t t = in.t_us;
+  float dt = last_t_us_ < 0 ? 0.0f : static_cast<float>(static_cast<double>(t - last_t_us_) * 1e-6);
+  dt = clampf(dt, 0.0f, 0.5f);
+  last_t_us_ = t;
+  const double dtheta = have_theta_ ? wrap_pi(in.odom.theta_rad - theta_) : 0.0;
+  theta_ = in.odom.theta_rad;
+  turned_ += dtheta;  // CCW radians since the current turn or scan began
+  update_pose(in);
+  have_theta_ = true;
+  const Percept& p = in.percept;
+  if (p.valid && p.heading_valid) last_valid_us_ = t;
+
+  Command c{};
+  switch (state_) {
+    case State::startup: {
+      valid_frames_ = (p.valid && p.heading_valid) ? valid_frames_ + 1 : 0;
+      if (valid_frames_ >= cfg_.startup_valid_frames) {
+        if (p.distance_valid && p.distance_m < cfg_.too_close_m) {
+          enter(State::recover, Reason::facing_wall, t);
+        } else if (p.distance_valid && p.distance_m <= cfg_.stop_distance_m) {
+          ++stats_.ends;
+          enter(State::stop_at_end, Reason::started_at_end, t);
+        } else {
+          enter(State::follow, Reason::perception_ready, t);
+        }
+      } else if (elapsed_s(t) > cfg_.startup_timeout_s) {
+        enter(State::recover, Reason::startup_timeout, t);
+      }
+      break;
+    }
+    case State::follow:
+      c = follow(in);
+      break;
+    case State::approach: {
+      const double dx = in.odom.x_m - back_x_, dy = in.odom.y_m - back_y_;
+      const bool there = std::sqrt(dx * dx + dy * dy) >= approach_m_ ||
+                         (p.valid && p.distance_valid && p.distance_m <= cfg_.turn_distance_m);
+      if (there) {
+        enter(State::stop_at_end, Reason::at_turn_point, t);
+      } else if (elapsed_s(t) > cfg_.stop_timeout_s + static_cast<float>(approach_m_) / cfg_.approach_speed_mps) {
+        enter(State::stop_at_end, Reason::turn_timeout, t);
+      } else {
+        c.v_mps = cfg_.approach_speed_mps;
+        if (p.valid && p.heading_valid) c.w_radps = cfg_.heading_gain * p.heading_deg * kDeg;
+      }
+      break;
+    }
+    case State::stop_at_end: {
+      if (p.valid) { sample_sum_ += p.entropy; ++sample_n_; }
+      const float e = elapsed_s(t);
+      const bool still = std::fabs(in.odom.v_mps) < cfg_.stopped_speed_mps &&
+                         std::fabs(in.odom.w_radps) < 3.0f * kDeg && std::fabs(cmd_.v_mps) < 1e-3f;
+      if ((still && e >= 0.3f) || e > cfg_.stop_timeout_s) {
+        if (sample_n_ > 0) h_wall_ = sample_sum_ / static_cast<float>(sample_n_);
+        else h_wall_ = p.entropy;
+        if (cfg_.scan_at_junction) {
+          scan_for_junction_ = true;
+          start_scan(Reason::stopped, t);
+        } else {
+          left_first_ = next_left_first_;
+          next_left_first_ = !next_left_first_;
+          start_turn(State::probe_first, left_first_ ? kPi / 2.0 : -kPi / 2.0, Reason::stopped, t);
+        }
+      }
+      break;
+    }
+    case State::side_stop: {
+      if (p.valid) { sample_sum_ += p.entropy; ++sample_n_; }
+      const float e = elapsed_s(t);
+      const bool still = std::fabs(in.odom.v_mps) < cfg_.stopped_speed_mps &&
+                         std::fabs(in.odom.w_radps) < 3.0f * kDeg && std::fabs(cmd_.v_mps) < 1e-3f;
+      if ((still && e >= 0.3f) || e > cfg_.stop_timeout_s) {
+        h_axis_ = sample_n_ > 0 ? sample_sum_ / static_cast<float>(sample_n_) : p.entropy;
+        mid_probe_ = true;
+        left_first_ = next_left_first_;
+        next_left_first_ = !next_left_first_;
+        start_turn(State::probe_first, left_first_ ? kPi / 2.0 : -kPi / 2.0, Reason::stopped, t);
+      }
+      break;
+    }
+    case State::side_advance: {
+      if (advance_phase_ == 0) {
+        const double rem = turn_goal_ - turned_;
+        if (std::fabs(rem) < static_cast<double>(cfg_.turn_tolerance_deg * kDeg)) {
+          advance_phase_ = 1;
+          back_x_ = in.odom.x_m;
+          back_y_ = in.odom.y_m;
+        } else {
+          c = rotate(rem, cfg_.max_turn_dps);
+        }
+      } else {
+        const double dx = in.odom.x_m - back_x_, dy = in.odom.y_m - back_y_;
+        if (std::sqrt(dx * dx + dy * dy) >= approach_m_) {
+          start_turn(State::turn, advance_sign_ * kPi / 2.0, Reason::at_opening_centre, t);
+          break;
+        }
+        c.v_mps = cfg_.approach_speed_mps;
+        if (p.valid && p.heading_valid) c.w_radps = cfg_.heading_gain * p.heading_deg * kDeg;
+      }
+      if (elapsed_s(t) > cfg_.turn_timeout_s + cfg_.stop_timeout_s) enter(State::recover, Reason::turn_timeout, t);
+      break;
+    }
+    case State::probe_first:
+    case State::probe_second: {
+      if (!sampling_) {
+        const double rem = turn_goal_ - turned_;
+        if (std::fabs(rem) < static_cast<double>(cfg_.turn_tolerance_deg * kDeg) &&
+            std::fabs(in.odom.w_radps) < 5.0f * kDeg) {
+          sampling_ = true;
+          sample_t0_us_ = t;
+          sample_sum_ = 0.0f;
+          sample_n_ = 0;
+        } else if (elapsed_s(t) > cfg_.turn_timeout_s) {
+          enter(State::recover, Reason::turn_timeout, t);
+        } else {
+          c = rotate(rem, cfg_.max_turn_dps);
+        }
+      }
+      if (sampling_) {
+        if (p.valid) { sample_sum_ += p.entropy; ++sample_n_; }
+        if (static_cast<float>(static_cast<double>(t - sample_t0_us_) * 1e-6) >= cfg_.probe_sample_s)
+          finish_probe_side(in);
+      }
+      break;
+    }
+    case State::scan: {
+      const double cw = -turned_;
+      if (p.valid && cw >= 0.0) {
+        const int b = static_cast<int>(cw / static_cast<double>(cfg_.scan_step_deg * kDeg));
+        if (b >= 0 && b < scan_n_) {
+          scan_sum_[static_cast<size_t>(b)] += p.entropy;
+          ++scan_cnt_[static_cast<size_t>(b)];
+        }
+      }
+      if (cw >= 2.0 * kPi) {
+        finish_scan(in);
+      } else if (elapsed_s(t) > cfg_.scan_timeout_s) {
+        enter(State::recover, Reason::turn_timeout, t);
+      } else {
+        c = {0.0f, -cfg_.scan_turn_dps * kDeg};
+      }
+      break;
+    }
+    case State::turn:
+    case State::turn_around: {
+      const double rem = turn_goal_ - turned_;
+      if (std::fabs(rem) < static_cast<double>(cfg_.turn_tolerance_deg * kDeg)) {
+        enter(State::follow, last_reason_ == Reason::go_straight ? Reason::go_straight : Reason::turn_done, t);
+      } else if (elapsed_s(t) > cfg_.turn_timeout_s) {
+        enter(State::recover, Reason::turn_timeout, t);
+      } else {
+        c = rotate(rem, cfg_.max_turn_dps);
+      }
+      break;
+    }
+    case State::recover: {
+      const float e = elapsed_s(t);
+      const bool still = std::fabs(in.odom.v_mps) < cfg_.stopped_speed_mps &&
+                         std::fabs(in.odom.w_radps) < 3.0f * kDeg && std::fabs(cmd_.v_mps) < 1e-3f &&
+                         std::fabs(cmd_.w_radps) < 1e-3f;
+      if ((still && e >= 0.3f) || e > cfg_.stop_timeout_s) {
+        if (from_stall_ && cfg_.back_off_m > 0.0f) {
+          back_x_ = in.odom.x_m;
+          back_y_ = in.odom.y_m;
+          enter(State::back_off, Reason::stalled, t);
+        } else {
+          scan_for_junction_ = false;
+          start_scan(Reason::recovered_stop, t);
+        }
+        from_stall_ = false;
+      }
+      break;
+    }
+    case State::back_off: {
+      const double dx = in.odom.x_m - back_x_, dy = in.odom.y_m - back_y_;
+      if (std::sqrt(dx * dx + dy * dy) >= static_cast<double>(cfg_.back_off_m) ||
+          elapsed_s(t) > cfg_.back_off_timeout_s) {
+        scan_for_junction_ = false;
+        start_scan(Reason::backed_off, t);
+      } else {
+        c = {-cfg_.back_off_speed_mps, 0.0f};
+      }
+      break;
+    }
+  }
+
+  // Stall: commanded forward motion the base does not make, or the base reports a stall.
+  const bool moving_state = state_ == State::follow || state_ == State::approach || state_ == State::turn ||
+                            state_ == State::turn_around || state_ == State::probe_first ||
+                            state_ == State::probe_second || state_ == State::scan ||
+                            state_ == State::side_advance;
+  if (moving_state && !in.motion_inhibited) {
+    const bool no_motion = cmd_.v_mps >= 0.1f && std::fabs(in.odom.v_mps) < cfg_.stall_speed_mps;
+    if (in.base_stalled || no_motion) {
+      if (stall_since_us_ < 0) stall_since_us_ = t;
+      if (in.base_stalled ||
+          static_cast<float>(static_cast<double>(t - stall_since_us_) * 1e-6) >= cfg_.stall_time_s) {
+        from_stall_ = true;
+        enter(State::recover, Reason::stalled, t);
+        c = {};
+      }
+    } else {
+      stall_since_us_ = -1;
+    }
+  }
+  if ((state_ == State::stop_at_end || state_ == State::side_stop) && state_t0_us_ == t) {
+    sample_sum_ = 0.0f;  // entering the stop: start sampling the end wall
+    sample_n_ = 0;
+  }
+  if (state_ == State::recover || state_ == State::stop_at_end || state_ == State::side_stop ||
+      state_ == State::startup)
+    c = {};
+  cmd_ = limit(c, dt);
+  return cmd_;
+}
+
+}  // namespace lrnav::explore
