@@ -7,10 +7,6 @@
 
 namespace lrnav::fw {
 
-void StderrLog::write(hal::LogLevel level, const char* component, const char* message) {
-  std::fprintf(stderr, "<%d>%s: %s\n", static_cast<int>(level), component, message);
-}
-
 void declare_camera_options(Args& a, const char* default_fps) {
   a.option("--device", "PATH", "V4L2 capture device, e.g. /dev/video0");
   a.option("--formats", "LIST", "pixel formats in order of preference (GREY, YUYV, MJPG)", "GREY,YUYV,MJPG");

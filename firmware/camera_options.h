@@ -8,15 +8,12 @@
 
 #include "drivers/v4l2/v4l2_camera.h"
 #include "firmware/args.h"
+#include "firmware/stderr_log.h"
 #include "hal/log.h"
 
 namespace lrnav::fw {
 
-// "<3>v4l2: message" lines on stderr (the syslog priority prefix of the firmware's log).
-class StderrLog final : public hal::Log {
- public:
-  void write(hal::LogLevel level, const char* component, const char* message) override;
-};
+// Driver messages go to StderrLog (firmware/stderr_log.h): "<3>v4l2: message" lines.
 
 // --device, --formats, --size, --fps, --buffers.
 void declare_camera_options(Args& a, const char* default_fps);

@@ -43,6 +43,7 @@ int cmd_camera(int argc, char** argv) {
   if (!read_camera_options(a, "camera", *cfg)) return 2;
 
   StderrLog log;
+  log.threshold = hal::LogLevel::debug;  // every driver message, as before
   v4l2::KernelV4l2Device dev;
   v4l2::MonotonicClock clock;
   auto cam = std::make_unique<v4l2::V4l2Camera>(dev, clock, log, *cfg);

@@ -86,6 +86,7 @@ int cmd_record(int argc, char** argv) {
   cfg->stall_timeout_ms = static_cast<int32_t>(timeout_ms);
 
   StderrLog log;
+  log.threshold = hal::LogLevel::debug;  // every driver message, as before
   v4l2::KernelV4l2Device dev;
   v4l2::MonotonicClock clock;
   auto cam = std::make_unique<v4l2::V4l2Camera>(dev, clock, log, *cfg);

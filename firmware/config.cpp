@@ -88,7 +88,11 @@ std::string check_formats(const Val& v) {
   }
   return "";
 }
-std::string check_device(const Val& v) { return v.s.empty() ? "empty device path" : ""; }
+std::string check_device(const Val& v) {
+  if (v.s.empty()) return "empty device path";
+  if (v.s.compare(0, 7, "replay:") == 0 && v.s.size() == 7) return "replay: needs a folder of frames (replay:DIR)";
+  return "";
+}
 std::string check_host_baud(const Val& v) {
   if (v.i == 0 || p3at::is_supported_baud(static_cast<int>(v.i))) return "";
   return std::to_string(v.i) + " is not 0 or one of 9600, 19200, 38400, 57600, 115200";
@@ -111,6 +115,9 @@ std::string check_host_baud(const Val& v) {
 
 const Key kKeys[] = {
     LR_STR("log_level", log_level, check_log_level),
+    LR_STR("log.flight_recorder", log.flight_recorder, nullptr),
+    LR_INT("log.flight_recorder_slots", log.flight_recorder_slots, 64, 1048576),
+    LR_INT("log.status_interval_s", log.status_interval_s, 1, 3600),
     LR_STR("camera.device", camera.device, check_device),
     LR_LIST("camera.formats", camera.formats, check_formats),
     LR_INT("camera.width", camera.width, 32, 4096),
@@ -140,7 +147,7 @@ const Key kKeys[] = {
     LR_BOOL("base.can.left_inverted", base.can.left_inverted),
     LR_BOOL("base.can.right_inverted", base.can.right_inverted),
     LR_REAL("safety.stop_distance_m", safety.stop_distance_m, 0.05, 3.0),
-    LR_INT("safety.perception_timeout_ms", safety.perception_timeout_ms, 50, 10000),
+    LR_INT("safety.perception_timeout_ms", safety.perception_timeout_ms, 50, 5000),
     LR_REAL("perception.gate_threshold", perception.gate_threshold, 0.0, 1.0),
     LR_STR("perception.calibration_file", perception.calibration_file, nullptr),
     LR_INT("scheduler.tick_hz", scheduler.tick_hz, 1, 200),
@@ -289,6 +296,27 @@ struct Walker {
 };
 
 void cross_checks(const Config& c, const std::string& base_dir, std::vector<ConfigError>& errors) {
+  const auto resolve = [&](const std::string& p) { return p[0] != '/' && !base_dir.empty() ? base_dir + "/" + p : p; };
+  if (c.camera.device.compare(0, 7, "replay:") == 0 && c.camera.device.size() > 7) {
+    const std::string dir = resolve(c.camera.device.substr(7));
+    if (access(dir.c_str(), R_OK | X_OK) != 0)
+      errors.push_back({"camera.device", 0, "cannot read the replay folder '" + dir + "'"});
+  }
+  // The controller's task budgets must fit in one tick (camera, perception and filter run
+  // as one task: the frame and its perception).
+  const int tick_us = 1000000 / c.scheduler.tick_hz;
+  const int frame_us = c.scheduler.budget_camera_us + c.scheduler.budget_perception_us + c.scheduler.budget_filter_us;
+  if (frame_us > tick_us)
+    errors.push_back({"scheduler.budget_perception_us", 0,
+                      "budget_camera_us + budget_perception_us + budget_filter_us = " + std::to_string(frame_us) +
+                          " us does not fit in one tick at tick_hz " + std::to_string(c.scheduler.tick_hz) + " (" +
+                          std::to_string(tick_us) + " us)"});
+  for (const auto& [key, v] : {std::pair<const char*, int>{"scheduler.budget_explorer_us", c.scheduler.budget_explorer_us},
+                               {"scheduler.budget_base_us", c.scheduler.budget_base_us},
+                               {"scheduler.budget_log_us", c.scheduler.budget_log_us}})
+    if (v > tick_us)
+      errors.push_back({key, 0, std::to_string(v) + " us does not fit in one tick at tick_hz " +
+                                    std::to_string(c.scheduler.tick_hz) + " (" + std::to_string(tick_us) + " us)"});
   if (c.base.can.left_node == c.base.can.right_node)
     errors.push_back({"base.can.right_node", 0, "left and right drives have the same node id " + std::to_string(c.base.can.left_node)});
   if (!c.perception.calibration_file.empty()) {
@@ -348,6 +376,12 @@ bool load_config_file(const std::string& path, Config& out, std::vector<ConfigEr
   std::stringstream ss;
   ss << f.rdbuf();
   return load_config_string(ss.str(), path, out, errors);
+}
+
+std::string resolve_config_path(const std::string& config_file, const std::string& path) {
+  if (path.empty() || path[0] == '/') return path;
+  const auto slash = config_file.rfind('/');
+  return (slash == std::string::npos ? std::string(".") : config_file.substr(0, slash)) + "/" + path;
 }
 
 std::string format_error(const std::string& source, const ConfigError& e) {

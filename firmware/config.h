@@ -12,7 +12,7 @@
 namespace lrnav::fw {
 
 struct CameraConfig {
-  std::string device = "/dev/video0";
+  std::string device = "/dev/video0";  // V4L2 device, or replay:DIR (frames of a folder, paced at fps)
   std::vector<std::string> formats = {"GREY", "YUYV", "MJPG"};  // preference order
   int width = 160;         // requested capture size; the driver picks the nearest offered
   int height = 120;
@@ -73,8 +73,15 @@ struct SchedulerConfig {
   int budget_log_us = 1000;
 };
 
+struct LogConfig {
+  std::string flight_recorder = "/var/lib/lrnav/flight.bin";  // empty = no flight recorder
+  int flight_recorder_slots = 16384;  // 64-byte records: 1 MiB, about nine minutes at 30 Hz
+  int status_interval_s = 5;          // STATUS= line, status log line and task statistics
+};
+
 struct Config {
   std::string log_level = "info";  // error, warning, notice, info, debug
+  LogConfig log;
   CameraConfig camera;
   BaseConfig base;
   SafetyConfig safety;
@@ -94,6 +101,9 @@ bool load_config_string(const std::string& text, const std::string& source_name,
                         std::vector<ConfigError>& errors);
 // "FILE:LINE: key: message"
 std::string format_error(const std::string& source, const ConfigError& e);
+// A path from the configuration: relative paths are taken from the folder of the file.
+std::string resolve_config_path(const std::string& config_file, const std::string& path);
+
 // Every key with its effective value, one "key = value" line each, in schema order.
 std::string dump_effective(const Config& c);
 

@@ -35,8 +35,13 @@ class CorePerception final : public PerceptionStage {
 }  // namespace
 
 Status make_core_perception(std::unique_ptr<PerceptionStage>& out) {
+  return make_core_perception(out, ::lrnav::PerceptionConfig{}, default_calibration());
+}
+
+Status make_core_perception(std::unique_ptr<PerceptionStage>& out, const ::lrnav::PerceptionConfig& cfg,
+                            const Calibration& cal) {
   auto p = std::make_unique<CorePerception>();
-  if (Status s = p->init(PerceptionConfig{}, default_calibration()); !s) {
+  if (Status s = p->init(cfg, cal); !s) {
     out.reset();
     return s;
   }

@@ -8,7 +8,9 @@
 #include <cstdint>
 #include <memory>
 
+#include "core/calibration.h"
 #include "core/frame.h"
+#include "core/perception.h"
 #include "core/status.h"
 
 namespace lrnav::fw {
@@ -41,5 +43,9 @@ class PerceptionStage {
 // The production stage over core/perception.h with its default configuration and the
 // built-in 56 deg calibration (default_calibration()).
 Status make_core_perception(std::unique_ptr<PerceptionStage>& out);
+// The same with a given configuration and calibration (lrnav run: the configuration file's
+// field of view, gate threshold and calibration file).
+Status make_core_perception(std::unique_ptr<PerceptionStage>& out, const ::lrnav::PerceptionConfig& cfg,
+                            const Calibration& cal);
 
 }  // namespace lrnav::fw

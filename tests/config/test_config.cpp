@@ -139,5 +139,41 @@ TEST(Config, DumpListsEveryKeyAndReloads) {
   EXPECT_EQ(dump_effective(l.cfg), d);
 }
 
+// Keys added for lrnav run.
+TEST(Config, LogSectionDefaultsAndRanges) {
+  const Loaded d = load("");
+  ASSERT_TRUE(d.ok);
+  EXPECT_EQ(d.cfg.log.flight_recorder, "/var/lib/lrnav/flight.bin");
+  EXPECT_EQ(d.cfg.log.flight_recorder_slots, 16384);
+  EXPECT_EQ(d.cfg.log.status_interval_s, 5);
+  const Loaded l = load("[log]\nflight_recorder = \"\"\nflight_recorder_slots = 64\nstatus_interval_s = 1\n");
+  ASSERT_TRUE(l.ok);
+  EXPECT_TRUE(l.cfg.log.flight_recorder.empty());
+  expect_one_error("[log]\nflight_recorder_slots = 10\n", "log.flight_recorder_slots", 2, "out of range");
+  expect_one_error("[log]\nstatus_interval_s = 0\n", "log.status_interval_s", 2, "out of range");
+}
+
+TEST(Config, ReplayCameraNeedsAReadableFolder) {
+  expect_one_error("[camera]\ndevice = \"replay:\"\n", "camera.device", 2, "needs a folder");
+  expect_one_error("[camera]\ndevice = \"replay:/nonexistent/frames\"\n", "camera.device", 2,
+                   "cannot read the replay folder '/nonexistent/frames'");
+  const Loaded l = load("[camera]\ndevice = \"replay:/tmp\"\n");
+  EXPECT_TRUE(l.ok);
+}
+
+TEST(Config, TaskBudgetsMustFitInATick) {
+  // 200 Hz: 5000 us per tick; camera 2000 + perception 5000 + filter 500 do not fit.
+  expect_one_error("[scheduler]\ntick_hz = 200\nbudget_perception_us = 5000\n", "scheduler.budget_perception_us", 3,
+                   "does not fit in one tick at tick_hz 200 (5000 us)");
+  expect_one_error("[scheduler]\nbudget_base_us = 40000\n", "scheduler.budget_base_us", 2, "does not fit");
+}
+
+TEST(Config, ResolvesPathsFromTheConfigurationFolder) {
+  EXPECT_EQ(resolve_config_path("/etc/lrnav/lrnav.toml", "cal/a.cal"), "/etc/lrnav/cal/a.cal");
+  EXPECT_EQ(resolve_config_path("/etc/lrnav/lrnav.toml", "/abs/a.cal"), "/abs/a.cal");
+  EXPECT_EQ(resolve_config_path("lrnav.toml", "frames"), "./frames");
+  EXPECT_EQ(resolve_config_path("lrnav.toml", ""), "");
+}
+
 }  // namespace
 }  // namespace lrnav::fw
