@@ -13,8 +13,11 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -217,6 +220,32 @@ long proc_status_kb(pid_t pid, const char* field) {
   for (std::string line; std::getline(f, line);)
     if (line.compare(0, key.size(), key) == 0) return std::strtol(line.c_str() + key.size(), nullptr, 10);
   return -1;
+}
+
+std::string largest_mappings(pid_t pid, int n) {
+  std::ifstream f("/proc/" + std::to_string(pid) + "/smaps");
+  std::map<std::string, long> by_name;
+  std::string name;
+  for (std::string line; std::getline(f, line);) {
+    if (!line.empty() && std::isxdigit(static_cast<unsigned char>(line[0])) && line.find('-') < 17) {
+      // "addr-addr perms offset dev inode [path]"
+      std::istringstream ls(line);
+      std::string a, p, o, d, i;
+      ls >> a >> p >> o >> d >> i;
+      std::getline(ls, name);
+      const auto b = name.find_first_not_of(' ');
+      name = b == std::string::npos ? "[anon]" : name.substr(b);
+    } else if (line.compare(0, 4, "Rss:") == 0) {
+      by_name[name] += std::strtol(line.c_str() + 4, nullptr, 10);
+    }
+  }
+  std::vector<std::pair<long, std::string>> v;
+  for (const auto& [k, kb] : by_name) v.push_back({kb, k});
+  std::sort(v.rbegin(), v.rend());
+  std::string out;
+  for (int k = 0; k < n && k < static_cast<int>(v.size()); ++k)
+    out += std::to_string(v[static_cast<size_t>(k)].first) + " kB " + v[static_cast<size_t>(k)].second + "\n";
+  return out;
 }
 
 int run_command(const std::string& cmd, std::string& out) {

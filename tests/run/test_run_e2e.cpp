@@ -13,12 +13,15 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "core/flight_record.h"
+#include "drivers/os/flight_recorder.h"
 #include "drivers/p3at/protocol.h"
 #include "drivers/p3at_sim/sim_server.h"
 #include "run_harness.h"
@@ -57,11 +60,11 @@ class Run : public ::testing::Test {
     ASSERT_TRUE(notify_->ok());
   }
 
-  std::string write_config(const std::string& extra_base = "", const std::string& extra_top = "") {
+  std::string write_config(const std::string& extra_base = "", const std::string& extra_top = "", int slots = 4096) {
     const std::string path = dir_ / "lrnav.toml";
     std::ofstream f(path);
     f << "log_level = \"info\"\n" << extra_top
-      << "[log]\nflight_recorder = \"flight.bin\"\nflight_recorder_slots = 4096\nstatus_interval_s = 1\n"
+      << "[log]\nflight_recorder = \"flight.bin\"\nflight_recorder_slots = " << slots << "\nstatus_interval_s = 1\n"
       << "[camera]\ndevice = \"replay:" << kDrive << "\"\nfps = 30\n"
       << "[base]\nport = \"tcp:127.0.0.1:" << tap_->port() << "\"\nmax_speed_mps = 0.4\n" << extra_base;
     return path;
@@ -95,7 +98,21 @@ class Run : public ::testing::Test {
 };
 
 TEST_F(Run, ExploresNotifiesAndStopsTheMotorsOnSigterm) {
-  auto child = start(write_config());
+  // A full ring of the default size from an earlier run: lrnav continues it (reading every
+  // slot at open), so the whole 1 MiB mapping is resident, as after nine minutes of running.
+  const std::string cfg = write_config("", "", 16384);
+  {
+    os::FlightRecorder old;
+    ASSERT_TRUE(old.open((dir_ / "flight.bin").c_str(), 16384, 0).ok());
+    for (int i = 0; i < 16384; ++i) {
+      FlightRecord r;
+      r.kind = FlightKind::task_stats;
+      r.t_us = i;
+      std::memcpy(r.task.name, "earlier", 8);
+      ASSERT_TRUE(old.append(r).ok());
+    }
+  }
+  auto child = start(cfg);
   ASSERT_TRUE(wait_for([&] { return notify_->count_prefix("READY=1") > 0 || !child->running(); }, 15000))
       << stderr_text();
   ASSERT_TRUE(child->running()) << stderr_text();
@@ -116,6 +133,7 @@ TEST_F(Run, ExploresNotifiesAndStopsTheMotorsOnSigterm) {
   const long hwm = test::proc_status_kb(child->pid(), "VmHWM");
   std::printf("[ lrnav run ] VmRSS %ld kB (anon %ld, file %ld, shmem %ld), VmHWM %ld kB\n", rss, anon, file, shmem,
               hwm);
+  std::printf("[ lrnav run ] largest resident mappings:\n%s", test::largest_mappings(child->pid(), 8).c_str());
   if (std::string(LRNAV_EMULATOR).empty()) {
     EXPECT_GT(rss, 0);
     EXPECT_LE(rss, 8 * 1024) << "issue 7: lrnav run at most 8 MiB resident";
@@ -178,7 +196,7 @@ TEST_F(Run, ExploresNotifiesAndStopsTheMotorsOnSigterm) {
       for (std::string c; std::getline(ls, c, ',');) col.push_back(c);
       if (col.size() > 9 && std::strtod(col[9].c_str(), nullptr) > 0.0) moved = true;
     }
-    if (line.find(",task,") != std::string::npos) ++tasks;
+    if (line.find(",task,") != std::string::npos && line.find(",earlier,") == std::string::npos) ++tasks;
     if (line.find(",event,") != std::string::npos) {
       ++events;
       started = started || line.find(",1,0,started") != std::string::npos;
