@@ -3,8 +3,8 @@
 
 #include <algorithm>
 
+#include "drivers/file/image_file.h"
 #include "drivers/v4l2/fourcc.h"
-#include "firmware/replay_session.h"
 
 namespace lrnav::fw {
 
@@ -41,9 +41,17 @@ bool make_run_setup(const Config& cfg, const std::string& config_path, RunSetup&
   s.perception.gate_enabled = cfg.perception.gate_threshold > 0.0;
   s.perception.gate_fraction = static_cast<float>(cfg.perception.gate_threshold);
   if (!cfg.perception.calibration_file.empty()) {
-    std::string why;
-    if (!load_calibration(resolve_config_path(config_path, cfg.perception.calibration_file), s.calibration, why)) {
+    // Read here rather than with replay_session.h's load_calibration: that header's
+    // PerceptionConfig is core's, and this file sees firmware/config.h's of the same name.
+    const std::string path = resolve_config_path(config_path, cfg.perception.calibration_file);
+    std::string text, why;
+    if (!drv::read_text_file(path, text, why).ok()) {
       err = "perception.calibration_file: " + why;
+      return false;
+    }
+    CalibrationError ce;
+    if (!parse_calibration(text.data(), text.size(), s.calibration, ce).ok()) {
+      err = "perception.calibration_file: " + path + ":" + std::to_string(ce.line) + ": " + ce.what;
       return false;
     }
   }

@@ -213,6 +213,30 @@ TEST_F(Run, ExploresNotifiesAndStopsTheMotorsOnSigterm) {
   EXPECT_TRUE(moved) << "a tick with a forward command";
 }
 
+TEST_F(Run, SigintStopsTheMotorsToo) {
+  auto child = start(write_config());
+  ASSERT_TRUE(wait_for([&] { return notify_->count_prefix("READY=1") > 0 || !child->running(); }, 15000))
+      << stderr_text();
+  ASSERT_TRUE(wait_for([&] { return nonzero_velocity_sent(tap_->commands()); }, 15000)) << stderr_text();
+  child->signal(SIGINT);
+  EXPECT_EQ(child->wait(5000), 0) << stderr_text();
+  EXPECT_NE(stderr_text().find("<5>run: SIGINT: stopping the motors"), std::string::npos) << stderr_text();
+  const std::vector<WireCommand> log = tap_->commands();
+  int last_vel = -1, last_disable = -1;
+  for (int i = 0; i < static_cast<int>(log.size()); ++i) {
+    const WireCommand& c = log[static_cast<size_t>(i)];
+    if (is(c, Cmd::vel) || is(c, Cmd::rvel)) {
+      last_vel = i;
+      EXPECT_TRUE(c.value == 0 || last_disable < 0 || i < last_disable);
+    }
+    if (is(c, Cmd::enable) && c.value == 0) last_disable = i;
+  }
+  ASSERT_GE(last_vel, 0);
+  EXPECT_EQ(log[static_cast<size_t>(last_vel)].value, 0);
+  EXPECT_GT(last_disable, last_vel);
+  EXPECT_FALSE(server_.with([](SimController& c) { return c.motors_enabled(); }));
+}
+
 TEST_F(Run, InvalidConfigurationExitsTwoAndNothingMoves) {
   const std::string cfg = write_config("max_turn_dps = 900.0\n", "bogus_key = 1\n");
   auto child = start(cfg);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <string>
 
 #include "drivers/os/flight_recorder.h"
@@ -64,6 +65,16 @@ TEST(RunSetup, ReplayDeviceAndBadCalibration) {
   c.perception.calibration_file = "/nonexistent.cal";
   EXPECT_FALSE(make_run_setup(c, "/srv/robot/dry.toml", s, err));
   EXPECT_EQ(err.rfind("perception.calibration_file: ", 0), 0u) << err;
+  test::TempDir d("runcal");
+  {
+    std::FILE* f = std::fopen((d / "bad.cal").c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs("# a calibration\nnot_a_key = 1\n", f);
+    std::fclose(f);
+  }
+  c.perception.calibration_file = "bad.cal";
+  EXPECT_FALSE(make_run_setup(c, d / "dry.toml", s, err));
+  EXPECT_NE(err.find("bad.cal:2: "), std::string::npos) << err;
 }
 
 TEST(ReplayCamera, PacesFramesAtTheRateAndStampsThemWithTheClock) {
