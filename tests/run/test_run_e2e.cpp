@@ -123,6 +123,12 @@ TEST_F(Run, ExploresNotifiesAndStopsTheMotorsOnSigterm) {
   wait_for([&] { return notify_->count_prefix("STATUS=") >= 4; }, 6000);
   EXPECT_GE(notify_->count_prefix("STATUS="), 3u);
   EXPECT_GE(notify_->count_prefix("WATCHDOG=1"), 4u);
+  for (auto it = notify_->messages().rbegin(); it != notify_->messages().rend(); ++it) {
+    if (it->text.rfind("STATUS=", 0) != 0) continue;
+    std::printf("[ lrnav run ] last status: %s\n", it->text.c_str());
+    EXPECT_NE(it->text.find(" fps, cpu "), std::string::npos) << it->text;
+    break;
+  }
 
   // Resident memory (issue 7: at most 8 MiB). Natively only: under an emulator the pid is
   // the emulator's.
