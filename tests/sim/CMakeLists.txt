@@ -19,8 +19,11 @@ endif()
 gtest_discover_tests(lrnav_sim_closed_loop_tests DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600 LABELS closed_loop DISABLED ${closed_loop_disabled})
 
-# The lrnav sim command line: options, CSV columns, JSON keys, bad input.
-add_test(NAME lrnav_sim_cli COMMAND ${CMAKE_COMMAND} -DLRNAV=$<TARGET_FILE:lrnav>
-  -DWORLDS=${PROJECT_SOURCE_DIR}/worlds -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli
-  -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_cli_test.cmake)
-set_tests_properties(lrnav_sim_cli PROPERTIES TIMEOUT 300)
+# The lrnav sim command line: options, CSV columns, JSON keys, bad input. The script runs the
+# binary directly, so it is registered for host builds only.
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME lrnav_sim_cli COMMAND ${CMAKE_COMMAND} -DLRNAV=$<TARGET_FILE:lrnav>
+    -DWORLDS=${PROJECT_SOURCE_DIR}/worlds -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_cli_test.cmake)
+  set_tests_properties(lrnav_sim_cli PROPERTIES TIMEOUT 300)
+endif()
