@@ -15,8 +15,9 @@ log=build/aarch64/ctest.log
 # Under qemu-user the tests that talk to the simulated Pioneer over a pty or TCP in real time
 # (and the end-to-end commands built on them) miss their deadlines or hang: they run in the
 # native suite below; everything else (algorithms, parsers, state machines, CAN, camera
-# fakes, simulator, report) runs here.
-realtime='^Links/DriverSim|^Tcp/DriverTcpOnly|^BaseFactory\.Tcp|^CmdBase|^Run\.|^ThreadedCamera|base_no_heap_after_connect'
+# fakes, simulator, report) runs here. Death tests fork, and a forked child of qemu-user can
+# deadlock on qemu's own threads: they too run natively only.
+realtime='^Links/DriverSim|^Tcp/DriverTcpOnly|^BaseFactory\.Tcp|^CmdBase|^Run\.|^ThreadedCamera|base_no_heap_after_connect|DeathTest'
 ctest --preset aarch64 -E "$realtime" >"$log" 2>&1 || { cat "$log"; echo "aarch64 tests failed"; exit 1; }
 tail -n 3 "$log"
 
