@@ -10,6 +10,6 @@ files=$(ls core/*.cpp core/*/*.cpp 2>/dev/null || true)
 n=$(echo "$files" | wc -w)
 status=0
 # Two at a time (the machines have two cores); a file with findings prints them.
-echo "$files" | tr ' ' '\n' | xargs -P 2 -I{} sh -c 'clang-tidy --quiet -p "$0" "{}" 2>/dev/null || { echo "tidy: findings in {}"; exit 1; }' "$build" || status=1
+echo "$files" | tr ' ' '\n' | xargs -P 2 -I{} sh -c 'clang-tidy --quiet --extra-arg=-Wno-unknown-warning-option -p "$0" "{}" 2>/dev/null || { echo "tidy: findings in {}"; exit 1; }' "$build" || status=1
 echo "tidy: $n core files checked"
 exit $status
