@@ -11,6 +11,9 @@ constexpr float kStepM = 0.02f;        // arc sampling step
 constexpr float kStepRad = 0.0436f;    // 2.5 degrees for rotation in place
 constexpr float kTurnSweepRad = 0.785f;  // rotation in place looks 45 degrees ahead
 constexpr float kHysteresisM = 0.05f;
+constexpr float kNoEchoRangeM = 5.0f;  // the P3-AT's sonar reach ("no echo" = nothing within it)
+constexpr float kMinRangeM = 0.10f;    // nearer than this a sonar cannot see
+constexpr float kCarveRelTol = 0.02f;  // range noise, relative (the simulated ring has 1 %)
 }  // namespace
 
 const char* safety_action_name(SafetyAction a) {
@@ -39,61 +42,173 @@ const char* safety_reason_name(SafetyReason r) {
 void SafetyLayer::init(const SafetyConfig& cfg) {
   *this = SafetyLayer{};
   cfg_ = cfg;
+  const float c = std::cos(std::max(0.0f, cfg_.sonar_half_cone_deg - cfg_.carve_cone_margin_deg) * kDegToRad);
+  cos2_lim_ = c * c;
+}
+
+// A new reading of each transducer goes into its history, placed where it was taken: the
+// transducer's mount transformed by the odometry pose of this call (the base task reads the
+// ring and the odometry together, so a reading is at most one base tick older than its pose).
+// Each new reading sees through the points of the other transducers' latest arcs inside its
+// cone, and its own arc is checked against every reading in the history. Without odometry
+// the readings cannot be placed relative to each other over time: nothing is seen through
+// and the arcs are kept whole.
+void SafetyLayer::remember(const SafetyInput& in) {
+  if (in.odom_valid != odom_) {  // a change of frame: the old readings cannot be placed
+    hist_ = {};
+    hist_head_ = {};
+    arc_ = {};
+  }
+  odom_ = in.odom_valid;
+  pose_x_ = odom_ ? in.odom_x_m : 0.0;
+  pose_y_ = odom_ ? in.odom_y_m : 0.0;
+  pose_th_ = odom_ ? in.odom_theta_rad : 0.0;
+  const float c = static_cast<float>(std::cos(pose_th_)), sn = static_cast<float>(std::sin(pose_th_));
+  const int ns = std::clamp(in.n_sonars, 0, kSafetyMaxSonars);
+  const int np = std::clamp(cfg_.sonar_arc_points, 1, kMaxArcPoints);
+  const float half = cfg_.sonar_half_cone_deg * kDegToRad;
+  for (int i = 0; i < ns; ++i) {
+    const SafetySonar& s = in.sonar[i];
+    auto& h = hist_[static_cast<size_t>(i)];
+    int& head = hist_head_[static_cast<size_t>(i)];
+    if (s.t_us <= 0 || s.t_us == h[static_cast<size_t>(head)].t_us) continue;
+    if (s.valid && !std::isfinite(s.range_m)) continue;  // a broken reading: not evidence
+    head = (head + 1) % kHistory;
+    Reading& r = h[static_cast<size_t>(head)];
+    r.t_us = s.t_us;
+    r.x = static_cast<float>(pose_x_) + c * s.x_m - sn * s.y_m;
+    r.y = static_cast<float>(pose_y_) + sn * s.x_m + c * s.y_m;
+    const float hr = static_cast<float>(pose_th_) + s.heading_deg * kDegToRad;
+    r.ch = std::cos(hr);
+    r.sh = std::sin(hr);
+    r.echo = s.valid;
+    r.range = s.valid ? std::max(0.0f, s.range_m) : kNoEchoRangeM;
+    r.reach = carving_range(i, head);
+    Arc& a = arc_[static_cast<size_t>(i)];
+    a.n = 0;
+    if (r.echo) {
+      for (int k = 0; k < np; ++k) {
+        const float off = np == 1 ? 0.0f : -half + 2.0f * half * static_cast<float>(k) / static_cast<float>(np - 1);
+        const float co = std::cos(off), so = std::sin(off);
+        const size_t ku = static_cast<size_t>(k);
+        a.x[ku] = r.x + r.range * (r.ch * co - r.sh * so);
+        a.y[ku] = r.y + r.range * (r.sh * co + r.ch * so);
+        a.seen_through_us[ku] = 0;
+        if (!odom_) continue;
+        for (int j = 0; j < kSafetyMaxSonars; ++j) {
+          for (int m = 0; m < kHistory; ++m) {
+            if (j == i && m == head) continue;
+            const Reading& o = hist_[static_cast<size_t>(j)][static_cast<size_t>(m)];
+            if (o.t_us > a.seen_through_us[ku] && sees_through(o, a.x[ku], a.y[ku])) a.seen_through_us[ku] = o.t_us;
+          }
+        }
+      }
+      a.n = np;
+    }
+    if (!odom_) continue;
+    for (int j = 0; j < ns; ++j) {
+      if (j == i) continue;
+      Arc& b = arc_[static_cast<size_t>(j)];
+      for (int k = 0; k < b.n; ++k) {
+        const size_t ku = static_cast<size_t>(k);
+        if (sees_through(r, b.x[ku], b.y[ku])) b.seen_through_us[ku] = std::max(b.seen_through_us[ku], r.t_us);
+      }
+    }
+  }
+}
+
+// How far reading `slot` of transducer `sonar` saw free space. An echo: its range. No echo:
+// the range of the transducer's reading before it (a single missed echo never sees farther
+// than the echo before it; two misses in a row: the sensor's reach), none without one.
+float SafetyLayer::carving_range(int sonar, int slot) const {
+  const auto& h = hist_[static_cast<size_t>(sonar)];
+  const Reading& r = h[static_cast<size_t>(slot)];
+  if (r.echo) return r.range;
+  const Reading& prev = h[static_cast<size_t>((slot + kHistory - 1) % kHistory)];
+  if (prev.t_us <= 0 || prev.t_us >= r.t_us) return 0.0f;
+  return prev.echo ? prev.range : kNoEchoRangeM;
+}
+
+// True when a point (odometry frame) lay inside the cone of reading r (narrowed by the
+// margin), nearer than the free space it saw by the tolerance: r would have returned an echo
+// from anything there.
+bool SafetyLayer::sees_through(const Reading& r, float px, float py) const {
+  if (r.t_us <= 0 || r.reach <= 0.0f) return false;
+  const float dx = px - r.x, dy = py - r.y;
+  const float d2 = dx * dx + dy * dy;
+  const float lim = r.reach - cfg_.carve_tolerance_m - kCarveRelTol * r.reach;
+  if (lim <= kMinRangeM || d2 > lim * lim || d2 < kMinRangeM * kMinRangeM) return false;
+  const float along = dx * r.ch + dy * r.sh;
+  return along > 0.0f && along * along >= cos2_lim_ * d2;
 }
 
 // Obstacle points in the body frame that matter for travel direction dir (+1 forward,
 // -1 reverse, 0 rotation). A stale or invalid sonar contributes a point at its transducer,
 // i.e. an obstacle touching the robot on that side.
-int SafetyLayer::collect_obstacles(const SafetyInput& in, float dir,
-                                   std::array<Obstacle, kSafetyMaxSonars * 3 + 1>& obs) const {
+int SafetyLayer::collect_obstacles(const SafetyInput& in, float dir, std::array<Obstacle, kMaxObstacles>& obs) const {
   int n = 0;
   const int ns = std::clamp(in.n_sonars, 0, kSafetyMaxSonars);
   // The whole ring silent (the link delivers no sonar data): an obstacle all round.
   int64_t newest = 0;
   for (int i = 0; i < ns; ++i) newest = std::max(newest, in.sonar[i].t_us);
   if (ns > 0 && (newest <= 0 || in.t_us - newest > cfg_.ring_stale_us)) {
-    obs[n++] = {0.0f, 0.0f, SafetyReason::sonar_stale};  // inside the footprint: free distance 0
+    obs[n++] = {0.0f, 0.0f, SafetyReason::sonar_stale, -1};  // inside the footprint: free distance 0
     return n;
   }
+  const float pc = static_cast<float>(std::cos(pose_th_)), ps = static_cast<float>(std::sin(pose_th_));
+  const float ox = static_cast<float>(pose_x_), oy = static_cast<float>(pose_y_);
   for (int i = 0; i < ns; ++i) {
     const SafetySonar& s = in.sonar[i];
-    const float h = s.heading_deg * kDegToRad;
-    const float cx = std::cos(h), sy = std::sin(h);
+    const float cx = std::cos(s.heading_deg * kDegToRad);
     // Only transducers that look where we are going (any, when rotating).
     if (dir > 0 && cx < -0.2f) continue;
     if (dir < 0 && cx > 0.2f) continue;
     const bool stale = s.t_us <= 0 || in.t_us - s.t_us > cfg_.sonar_stale_us || (s.valid && !std::isfinite(s.range_m));
     if (stale) {
-      obs[n++] = {s.x_m, s.y_m, SafetyReason::sonar_stale};
+      obs[n++] = {s.x_m, s.y_m, SafetyReason::sonar_stale, static_cast<int8_t>(i)};
       continue;
     }
     if (!s.valid) continue;  // no echo within range: clear
-    const float r = std::max(0.0f, s.range_m);
-    // The echo may come from anywhere in the cone: take its centre and both edges.
-    const float half = cfg_.sonar_half_cone_deg * kDegToRad;
-    for (float d : {-half, 0.0f, half}) {
-      obs[n++] = {s.x_m + r * std::cos(h + d), s.y_m + r * std::sin(h + d), SafetyReason::sonar_obstacle};
+    const Reading& r = hist_[static_cast<size_t>(i)][static_cast<size_t>(hist_head_[static_cast<size_t>(i)])];
+    const Arc& a = arc_[static_cast<size_t>(i)];
+    if (r.t_us != s.t_us || a.n == 0) {  // not in the history (cannot happen after remember()): the raw echo
+      obs[n++] = {s.x_m + s.range_m * cx, s.y_m + s.range_m * std::sin(s.heading_deg * kDegToRad),
+                  SafetyReason::sonar_obstacle, static_cast<int8_t>(i)};
+      continue;
     }
-    (void)sy;
+    // The echo may come from anywhere on its arc; drop the points a recent reading saw
+    // through. When every point is dropped the readings disagree (something moved, or a
+    // reflection was missed): keep them all.
+    const int first = n;
+    for (int pass = 0; pass < 2 && n == first; ++pass) {
+      for (int k = 0; k < a.n; ++k) {
+        const size_t ku = static_cast<size_t>(k);
+        const int64_t seen = a.seen_through_us[ku];
+        if (pass == 0 && seen > 0 && in.t_us - seen <= cfg_.sonar_memory_us) continue;
+        const float dx = a.x[ku] - ox, dy = a.y[ku] - oy;
+        obs[n++] = {pc * dx + ps * dy, -ps * dx + pc * dy, SafetyReason::sonar_obstacle, static_cast<int8_t>(i)};
+      }
+    }
   }
   if (in.vision_valid && dir > 0 && std::isfinite(in.vision_free_m)) {
     float d = std::max(0.0f, in.vision_free_m);
     if (cfg_.require_sonar) d = std::max(d, cfg_.stop_distance_m + cfg_.vision_floor_margin_m);
-    obs[n++] = {cfg_.footprint_length_m * 0.5f + d, 0.0f, SafetyReason::vision_obstacle};
+    obs[n++] = {cfg_.footprint_length_m * 0.5f + d, 0.0f, SafetyReason::vision_obstacle, -1};
   }
   return n;
 }
 
 // Distance the footprint can travel along the commanded motion before touching an
 // obstacle point; for rotation in place, an equivalent arc length at the footprint's corner.
-float SafetyLayer::free_distance(const SafetyInput& in, SafetyReason& reason) const {
+float SafetyLayer::free_distance(const SafetyInput& in, SafetyReason& reason, int8_t& sonar) const {
   reason = SafetyReason::none;
+  sonar = -1;
   const float v = in.v_mps, w = in.w_radps;
   const float hl = cfg_.footprint_length_m * 0.5f, hw = cfg_.footprint_width_m * 0.5f;
   const bool rotating = std::fabs(v) < 0.01f;
   if (rotating && std::fabs(w) < 1e-3f) return cfg_.lookahead_m;  // standing still
   const float dir = rotating ? 0.0f : (v > 0 ? 1.0f : -1.0f);
-  std::array<Obstacle, kSafetyMaxSonars * 3 + 1> obs{};
+  std::array<Obstacle, kMaxObstacles> obs{};
   const int n = collect_obstacles(in, dir, obs);
   if (n == 0) {
     if (cfg_.require_sonar && in.n_sonars <= 0 && !in.vision_valid) {  // sonars required, none reported
@@ -136,6 +251,7 @@ float SafetyLayer::free_distance(const SafetyInput& in, SafetyReason& reason) co
         if (s < best || reason == SafetyReason::none) {
           best = std::min(best, s);
           reason = obs[i].reason;
+          sonar = obs[i].sonar;
         }
       }
     }
@@ -199,6 +315,7 @@ SafetyOutput SafetyLayer::filter(const SafetyInput& in) {
   // Start-up: until every transducer has reported once (at most sonar_stale_us), hold still
   // without counting it; afterwards a silent transducer is an obstacle as usual.
   if (first_t_us_ < 0) first_t_us_ = in.t_us;
+  remember(in);
   if (!ring_complete_) {
     bool all = in.n_sonars > 0;
     for (int i = 0; i < std::clamp(in.n_sonars, 0, kSafetyMaxSonars); ++i) all = all && in.sonar[i].t_us > 0;
@@ -214,8 +331,10 @@ SafetyOutput SafetyLayer::filter(const SafetyInput& in) {
   q.v_mps = v;
   q.w_radps = w;
   SafetyReason reason;
-  const float free_m = free_distance(q, reason);
+  int8_t source = -1;
+  const float free_m = free_distance(q, reason, source);
   out.free_m = free_m;
+  out.sonar = source;
   const bool rotating = std::fabs(v) < 0.01f;
   // While holding, the path counts as clear only beyond a small hysteresis, so that echo
   // noise around the stop distance does not toggle stop and hold.

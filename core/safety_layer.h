@@ -38,6 +38,16 @@ struct SafetyConfig {
   float vision_floor_margin_m = 0.05f;
   bool require_sonar = true;         // false: a base without sonars, vision cue only
   float sonar_half_cone_deg = 15.0f;
+  // The echo model (docs/safety.md, "Sonar echo geometry"): an echo at range r may come from
+  // anywhere on the arc of radius r across the cone, sampled at sonar_arc_points points; a
+  // point of the arc is dropped when another reading of the last sonar_memory_us (any
+  // transducer, placed by odometry) had it inside its cone with an echo farther than it by
+  // carve_tolerance_m: that reading saw through it. Without odometry only the latest reading
+  // of each transducer is used, all at the current pose.
+  int sonar_arc_points = 7;
+  int64_t sonar_memory_us = 1000000;
+  float carve_tolerance_m = 0.05f;
+  float carve_cone_margin_deg = 2.5f;  // a carving cone counts this much narrower
 };
 
 inline constexpr int kSafetyMaxSonars = 16;
@@ -57,6 +67,9 @@ struct SafetyInput {
   std::array<SafetySonar, kSafetyMaxSonars> sonar{};
   bool vision_valid = false;
   float vision_free_m = 0;  // free floor ahead seen by the vision cue (forward travel only)
+  // Odometry pose (hal::Odometry, REP-103) at t_us: places each reading where it was taken.
+  bool odom_valid = false;
+  double odom_x_m = 0, odom_y_m = 0, odom_theta_rad = 0;
 };
 
 enum class SafetyAction : uint8_t { pass, slow, stop, hold };
@@ -73,6 +86,7 @@ struct SafetyOutput {
   SafetyAction action = SafetyAction::pass;
   SafetyReason reason = SafetyReason::none;
   float free_m = 0;     // free distance along the commanded path
+  int8_t sonar = -1;    // the transducer whose echo (or silence) limited free_m; -1: none or vision
 };
 
 struct SafetyEvent {
@@ -103,9 +117,30 @@ class SafetyLayer {
   const SafetyConfig& config() const { return cfg_; }
 
  private:
-  struct Obstacle { float x, y; SafetyReason reason; };
-  int collect_obstacles(const SafetyInput& in, float dir, std::array<Obstacle, kSafetyMaxSonars * 3 + 1>& obs) const;
-  float free_distance(const SafetyInput& in, SafetyReason& reason) const;
+  static constexpr int kMaxArcPoints = 13;
+  static constexpr int kHistory = 4;  // readings kept per transducer (~1.3 s at the P3-AT's rate)
+  static constexpr int kMaxObstacles = kSafetyMaxSonars * kMaxArcPoints + 1;
+  struct Obstacle { float x, y; SafetyReason reason; int8_t sonar; };
+  // One sonar reading in odometry coordinates (the transducer's position and heading then).
+  struct Reading {
+    int64_t t_us = 0;  // 0 = empty
+    float x = 0, y = 0, ch = 1, sh = 0;  // position, heading as cos/sin
+    float range = 0;
+    float reach = 0;   // how far it saw free space (carving_range at insertion)
+    bool echo = false;
+  };
+  // The echo arc of a transducer's latest reading (odometry frame), and per point the time of
+  // the newest reading that saw through it (0: none).
+  struct Arc {
+    std::array<float, kMaxArcPoints> x{}, y{};
+    std::array<int64_t, kMaxArcPoints> seen_through_us{};
+    int n = 0;
+  };
+  void remember(const SafetyInput& in);
+  float carving_range(int sonar, int slot) const;
+  bool sees_through(const Reading& r, float px, float py) const;
+  int collect_obstacles(const SafetyInput& in, float dir, std::array<Obstacle, kMaxObstacles>& obs) const;
+  float free_distance(const SafetyInput& in, SafetyReason& reason, int8_t& sonar) const;
   void record(int64_t t, SafetyAction a, SafetyReason r, float free_m);
 
   SafetyConfig cfg_{};
@@ -120,6 +155,13 @@ class SafetyLayer {
   std::array<uint32_t, static_cast<int>(SafetyReason::count_)> counts_{};
   uint32_t stops_ = 0;
   std::array<SafetyEvent, kEventCapacity> events_{};
+  std::array<std::array<Reading, kHistory>, kSafetyMaxSonars> hist_{};  // per transducer, a ring
+  std::array<int, kSafetyMaxSonars> hist_head_{};                        // slot of the latest reading
+  std::array<Arc, kSafetyMaxSonars> arc_{};
+  // The pose the history is expressed in, and the current one (odometry frame).
+  double pose_x_ = 0, pose_y_ = 0, pose_th_ = 0;
+  bool odom_ = false;
+  float cos2_lim_ = 1.0f;  // cos^2 of the carving half-cone
   int ev_head_ = 0, ev_count_ = 0;
 };
 

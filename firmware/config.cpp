@@ -154,6 +154,7 @@ const Key kKeys[] = {
     LR_INT("safety.sonar_stale_ms", safety.sonar_stale_ms, 50, 5000),
     LR_INT("safety.ring_stale_ms", safety.ring_stale_ms, 20, 5000),
     LR_INT("safety.clear_hold_ms", safety.clear_hold_ms, 0, 60000),
+    LR_INT("safety.sonar_memory_ms", safety.sonar_memory_ms, 0, 5000),
     LR_REAL("safety.blocked_after_s", safety.blocked_after_s, 0.5, 600.0),
     LR_BOOL("safety.vision_cue", safety.vision_cue),
     LR_REAL("safety.vision_kl_threshold_bits", safety.vision_kl_threshold_bits, 0.05, 4.0),

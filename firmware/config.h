@@ -61,6 +61,7 @@ struct SafetyConfig {
   int sonar_stale_ms = 800;             // a transducer silent this long = an obstacle on its side
   int ring_stale_ms = 150;              // no sonar reading at all this long = stop
   int clear_hold_ms = 1000;             // after a stop, resume once clear this long
+  int sonar_memory_ms = 1000;           // readings this recent (placed by odometry) may clear an echo's arc
   double blocked_after_s = 8.0;         // a stop this long tells the explorer the path is blocked
   bool vision_cue = true;               // the vision obstacle cue (core/obstacle_cue.h)
   double vision_kl_threshold_bits = 0.60;

@@ -64,6 +64,8 @@ Status validate(const ControllerConfig& c, const char** why) {
     w = "safety.sonar_stale_us must be 10000..5000000";
   else if (c.safety.ring_stale_us < 10000 || c.safety.ring_stale_us > 5000000)
     w = "safety.ring_stale_us must be 10000..5000000";
+  else if (c.safety.sonar_memory_us < 0 || c.safety.sonar_memory_us > 5000000)
+    w = "safety.sonar_memory_us must be 0..5000000";
   else if (c.safety.clear_hold_us < 0 || c.safety.clear_hold_us > 60000000)
     w = "safety.clear_hold_us must be 0..60000000";
   else if (c.safety.blocked_after_us < 100000 || c.safety.blocked_after_us > 600000000)
@@ -325,6 +327,12 @@ void Controller::run_watchdog(int64_t now_us) {
   si.vision_valid = cfg_.vision_cue && tel_.cue.valid && last_cue_us_ >= 0 &&
                     now_us - last_cue_us_ <= cfg_.perception_timeout_us;
   si.vision_free_m = tel_.cue.detected ? tel_.cue.free_m : safety_.config().lookahead_m + 1.0f;
+  // Odometry places each sonar reading where it was taken (the echo model's memory).
+  si.odom_valid = tel_.odom.t_us > 0 && std::isfinite(tel_.odom.x_m) && std::isfinite(tel_.odom.y_m) &&
+                  std::isfinite(tel_.odom.theta_rad);
+  si.odom_x_m = tel_.odom.x_m;
+  si.odom_y_m = tel_.odom.y_m;
+  si.odom_theta_rad = tel_.odom.theta_rad;
   const SafetyOutput so = safety_.filter(si);
   tel_.safety = so;
   c.v_mps = so.v_mps;

@@ -87,6 +87,7 @@ bool make_run_setup(const Config& cfg, const std::string& config_path, RunSetup&
   c.safety.sonar_stale_us = int64_t{sf.sonar_stale_ms} * 1000;
   c.safety.ring_stale_us = int64_t{sf.ring_stale_ms} * 1000;
   c.safety.clear_hold_us = int64_t{sf.clear_hold_ms} * 1000;
+  c.safety.sonar_memory_us = int64_t{sf.sonar_memory_ms} * 1000;
   c.safety.blocked_after_us = static_cast<int64_t>(sf.blocked_after_s * 1e6);
   c.vision_cue = sf.vision_cue;
   c.cue.kl_threshold_bits = static_cast<float>(sf.vision_kl_threshold_bits);

@@ -208,6 +208,89 @@ TEST_F(Safety, ArcAndRotationSweepTheFootprint) {
   EXPECT_EQ(l4.filter(clear_input(1000, 0.0f, 0.8f, 0.5f)).action, SafetyAction::pass);
 }
 
+// The range transducer i sees of a straight wall through (qx, qy) along (ux, uy) (body
+// frame): the nearest of 7 rays across its 30 degree cone, like the simulated sonars; a
+// negative value when nothing is within 5 m.
+float wall_range(int i, float qx, float qy, float ux, float uy) {
+  float best = 1e9f;
+  for (int k = 0; k < 7; ++k) {
+    const float h = (kRing[i][2] - 15.0f + 5.0f * static_cast<float>(k)) * 0.017453292f;
+    const float dx = std::cos(h), dy = std::sin(h);
+    const float den = dx * uy - dy * ux;
+    if (std::fabs(den) < 1e-6f) continue;
+    const float t = ((qx - kRing[i][0]) * uy - (qy - kRing[i][1]) * ux) / den;
+    if (t > 0.0f) best = std::min(best, t);
+  }
+  return best < 5.0f ? best : -1.0f;
+}
+
+TEST_F(Safety, AnObliqueWallIsNotAnObstacleAheadOnceOtherReadingsSeeThroughThePath) {
+  // A wall on the right at 30 degrees to the heading that the footprint's front corner meets
+  // after 0.50 m from the final pose. The robot drives 0.6 m towards it at 0.3 m/s and the
+  // ring fires like the P3-AT's (one front and one rear transducer every 40 ms). The whole
+  // arc (no odometry: no memory) puts the right-front echoes on their centre lines too; with
+  // odometry the earlier readings see through those points, and the free distance never
+  // exceeds the true one.
+  const float s30 = 0.5f, c30 = 0.8660254f;
+  const float qx = 0.25f, qy = -0.245f - 0.25f / c30;  // at x = 0.75 the wall is at the corner's y
+  float last[2] = {0, 0};
+  for (int odom = 0; odom < 2; ++odom) {
+    SafetyLayer l;
+    l.init(cfg);
+    SafetyInput in = clear_input(1000, 0.3f, 0);
+    in.odom_valid = odom == 1;
+    int call = 0;
+    for (int64_t t = 1000; t < 2000000; t += 40000, ++call) {
+      const float xo = -0.6f + 0.3f * static_cast<float>(t) * 1e-6f;
+      if (xo > 0.0f) break;
+      in.t_us = t;
+      in.odom_x_m = xo;
+      for (int i = 0; i < 16; ++i) {
+        if (call >= 8 && i % 8 != call % 8) continue;
+        const float r = wall_range(i, qx - xo, qy, c30, s30);
+        in.sonar[i].t_us = t;
+        in.sonar[i].valid = r > 0.0f;
+        in.sonar[i].range_m = r > 0.0f ? r : 5.0f;
+      }
+      const SafetyOutput o = l.filter(in);
+      EXPECT_LE(o.free_m, 0.50f - xo + 0.03f) << "beyond the true free distance at x " << xo;
+      last[odom] = o.free_m;
+    }
+    EXPECT_EQ(l.protective_stops(), 0u) << odom;
+  }
+  EXPECT_GT(last[1], last[0] + 0.05f) << "memory " << last[1] << " vs whole arcs " << last[0];
+}
+
+TEST_F(Safety, ABoxAheadIsStillStoppedForWithOdometry) {
+  // The readings that see past the box's sides must not remove the box itself.
+  for (float d : {0.30f, 0.60f}) {
+    SafetyLayer l;
+    l.init(cfg);
+    SafetyOutput o{};
+    for (int64_t t = 1000; t < 1000000; t += 33000) {
+      SafetyInput in = obstacle_ahead(t, 0.3f, d);
+      in.odom_valid = true;
+      o = l.filter(in);
+    }
+    EXPECT_NEAR(o.free_m, d, 0.03f) << d;
+    if (d < cfg.stop_distance_m) {
+      EXPECT_EQ(o.action, SafetyAction::stop) << d;
+    }
+  }
+}
+
+TEST_F(Safety, ReadingsArePlacedWhereTheyWereTaken) {
+  // An echo taken 0.3 m ago (odometry) is 0.3 m nearer now: the free distance says so.
+  SafetyInput in = obstacle_ahead(1000, 0.3f, 1.0f);
+  in.odom_valid = true;
+  (void)layer.filter(in);
+  for (int i = 0; i < 16; ++i) in.sonar[i].t_us = 1000;  // no new reading since
+  in.t_us = 120000;  // within the ring's 150 ms
+  in.odom_x_m = 0.3;
+  const SafetyOutput o = layer.filter(in);
+  EXPECT_NEAR(o.free_m, 0.7f, 0.03f);
+}
+
 TEST_F(Safety, VisionCueAloneWhenTheBaseHasNoSonars) {
   cfg.require_sonar = false;
   layer.init(cfg);

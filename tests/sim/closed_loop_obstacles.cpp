@@ -64,11 +64,20 @@ RunResult run(const Case& c) {
     stops = now;
     const explore::Command& want = s.controller().telemetry().explorer_cmd;
     const double limit = s.controller().config().safety.stop_distance_m + 0.10;
+    bool is_false = false;
+    const double tf = std::fabs(want.v_mps) >= 0.01f ? true_free(s, want.v_mps > 0 ? 1.0 : -1.0, 2.0) : -1.0;
     if (std::fabs(want.v_mps) >= 0.01f) {
-      if (true_free(s, want.v_mps > 0 ? 1.0 : -1.0, 2.0) >= limit) ++r.false_stops;
-    } else if (s.map().clearance(s.base().footprint()) > 0.15 && s.obstacles().clearance(s.base().footprint()) > 0.15) {
-      ++r.false_stops;  // rotation stopped with 0.15 m all round
+      is_false = tf >= limit;
+    } else {  // rotation stopped with 0.15 m all round
+      is_false = s.map().clearance(s.base().footprint()) > 0.15 && s.obstacles().clearance(s.base().footprint()) > 0.15;
     }
+    if (is_false) ++r.false_stops;
+    const SafetyOutput& so = s.controller().telemetry().safety;
+    std::printf("  stop at t=%.1f s: want v %.2f w %.2f, layer free %.2f m (sonar %d, %s), true straight free %.2f m, "
+                "wall clearance %.2f m%s\n",
+                s.sim_seconds(), static_cast<double>(want.v_mps), static_cast<double>(want.w_radps),
+                static_cast<double>(so.free_m), so.sonar, safety_reason_name(so.reason), tf,
+                s.map().clearance(s.base().footprint()), is_false ? " FALSE" : "");
   }
   s.stop();
   r.m = s.summary();
