@@ -58,12 +58,20 @@ void SafetyLayer::remember(const SafetyInput& in) {
     hist_ = {};
     hist_head_ = {};
     arc_ = {};
+    poses_ = {};
+    pose_head_ = -1;
   }
   odom_ = in.odom_valid;
   pose_x_ = odom_ ? in.odom_x_m : 0.0;
   pose_y_ = odom_ ? in.odom_y_m : 0.0;
   pose_th_ = odom_ ? in.odom_theta_rad : 0.0;
-  const float c = static_cast<float>(std::cos(pose_th_)), sn = static_cast<float>(std::sin(pose_th_));
+  if (odom_) {
+    const int64_t pt = in.odom_t_us > 0 ? in.odom_t_us : in.t_us;
+    if (pose_head_ < 0 || pt > poses_[static_cast<size_t>(pose_head_)].t_us) {
+      pose_head_ = (pose_head_ + 1) % kPoses;
+      poses_[static_cast<size_t>(pose_head_)] = {pt, pose_x_, pose_y_, pose_th_};
+    }
+  }
   const int ns = std::clamp(in.n_sonars, 0, kSafetyMaxSonars);
   const int np = std::clamp(cfg_.sonar_arc_points, 1, kMaxArcPoints);
   const float half = cfg_.sonar_half_cone_deg * kDegToRad;
@@ -76,9 +84,11 @@ void SafetyLayer::remember(const SafetyInput& in) {
     head = (head + 1) % kHistory;
     Reading& r = h[static_cast<size_t>(head)];
     r.t_us = s.t_us;
-    r.x = static_cast<float>(pose_x_) + c * s.x_m - sn * s.y_m;
-    r.y = static_cast<float>(pose_y_) + sn * s.x_m + c * s.y_m;
-    const float hr = static_cast<float>(pose_th_) + s.heading_deg * kDegToRad;
+    const Pose at = odom_ ? pose_at(s.t_us) : Pose{};
+    const float c = static_cast<float>(std::cos(at.th)), sn = static_cast<float>(std::sin(at.th));
+    r.x = static_cast<float>(at.x) + c * s.x_m - sn * s.y_m;
+    r.y = static_cast<float>(at.y) + sn * s.x_m + c * s.y_m;
+    const float hr = static_cast<float>(at.th) + s.heading_deg * kDegToRad;
     r.ch = std::cos(hr);
     r.sh = std::sin(hr);
     r.echo = s.valid;
@@ -115,6 +125,26 @@ void SafetyLayer::remember(const SafetyInput& in) {
       }
     }
   }
+}
+
+SafetyLayer::Pose SafetyLayer::pose_at(int64_t t_us) const {
+  if (pose_head_ < 0) return {t_us, pose_x_, pose_y_, pose_th_};
+  Pose newer = poses_[static_cast<size_t>(pose_head_)];
+  if (t_us >= newer.t_us) return newer;
+  for (int k = 1; k < kPoses; ++k) {
+    const Pose& older = poses_[static_cast<size_t>((pose_head_ + kPoses - k) % kPoses)];
+    if (older.t_us < 0) return newer;  // older than the history: the oldest pose
+    if (older.t_us <= t_us) {
+      const double span = static_cast<double>(newer.t_us - older.t_us);
+      const double f = span > 0.0 ? static_cast<double>(t_us - older.t_us) / span : 1.0;
+      double dth = newer.th - older.th;
+      while (dth > 3.141592653589793) dth -= 6.283185307179586;
+      while (dth < -3.141592653589793) dth += 6.283185307179586;
+      return {t_us, older.x + f * (newer.x - older.x), older.y + f * (newer.y - older.y), older.th + f * dth};
+    }
+    newer = older;
+  }
+  return newer;
 }
 
 // How far reading `slot` of transducer `sonar` saw free space. An echo: its range. No echo:

@@ -70,6 +70,7 @@ struct SafetyInput {
   // Odometry pose (hal::Odometry, REP-103) at t_us: places each reading where it was taken.
   bool odom_valid = false;
   double odom_x_m = 0, odom_y_m = 0, odom_theta_rad = 0;
+  int64_t odom_t_us = 0;  // when the pose was measured (the clock of the sonar time stamps)
 };
 
 enum class SafetyAction : uint8_t { pass, slow, stop, hold };
@@ -137,6 +138,11 @@ class SafetyLayer {
     int n = 0;
   };
   void remember(const SafetyInput& in);
+  // The odometry pose at time t, interpolated in the last kPoses poses (the oldest or newest
+  // beyond them): a reading is placed where the robot was when it was taken.
+  struct Pose { int64_t t_us = -1; double x = 0, y = 0, th = 0; };
+  static constexpr int kPoses = 16;
+  Pose pose_at(int64_t t_us) const;
   float carving_range(int sonar, int slot) const;
   bool sees_through(const Reading& r, float px, float py) const;
   int collect_obstacles(const SafetyInput& in, float dir, std::array<Obstacle, kMaxObstacles>& obs) const;
@@ -161,6 +167,8 @@ class SafetyLayer {
   // The pose the history is expressed in, and the current one (odometry frame).
   double pose_x_ = 0, pose_y_ = 0, pose_th_ = 0;
   bool odom_ = false;
+  std::array<Pose, kPoses> poses_{};
+  int pose_head_ = -1;
   float cos2_lim_ = 1.0f;  // cos^2 of the carving half-cone
   int ev_head_ = 0, ev_count_ = 0;
 };

@@ -244,7 +244,10 @@ void Controller::run_explorer(int64_t now_us) {
   in.odom.x_m = o.x_m;
   in.odom.y_m = o.y_m;
   in.base_stalled = (tel_.faults & fault_base_stall) != 0;
-  in.motion_inhibited = !tel_.motion_allowed;
+  // A protective stop is no stall: the explorer waits for path_blocked (the layer's bounded
+  // wait for something that moves to pass) instead of backing off after stall_time_s.
+  in.motion_inhibited = !tel_.motion_allowed || tel_.safety.action == SafetyAction::stop ||
+                        tel_.safety.action == SafetyAction::hold;
   in.path_blocked = tel_.path_blocked;
   tel_.explorer_cmd = explorer_.step(in);
   explore::Transition tr;
@@ -333,6 +336,7 @@ void Controller::run_watchdog(int64_t now_us) {
   si.odom_x_m = tel_.odom.x_m;
   si.odom_y_m = tel_.odom.y_m;
   si.odom_theta_rad = tel_.odom.theta_rad;
+  si.odom_t_us = tel_.odom.t_us;
   const SafetyOutput so = safety_.filter(si);
   tel_.safety = so;
   c.v_mps = so.v_mps;
