@@ -134,6 +134,10 @@ Status validate(const ExplorerConfig& c, const char** why) {
   else if (!in(c.back_off_m, 0.0f, 2.0f)) w = "back_off_m must be 0..2";
   else if (!in(c.back_off_speed_mps, 0.01f, c.max_speed_mps)) w = "back_off_speed_mps must be 0.01..max_speed_mps";
   else if (!in(c.back_off_timeout_s, 0.1f, 60.0f)) w = "back_off_timeout_s must be 0.1..60";
+  else if (!in(c.blocked_back_off_m, 0.0f, 2.0f)) w = "blocked_back_off_m must be 0..2";
+  else if (!in(c.blocked_memory_s, 0.0f, 3600.0f)) w = "blocked_memory_s must be 0..3600";
+  else if (!in(c.blocked_radius_m, 0.1f, 10.0f)) w = "blocked_radius_m must be 0.1..10";
+  else if (!in(c.blocked_retry_s, 0.1f, 600.0f)) w = "blocked_retry_s must be 0.1..600";
   else if (!in(c.startup_timeout_s, 0.1f, 600.0f)) w = "startup_timeout_s must be 0.1..600";
   else if (c.startup_valid_frames < 1 || c.startup_valid_frames > 1000) w = "startup_valid_frames must be 1..1000";
   if (why != nullptr) *why = w != nullptr ? w : "";
@@ -164,6 +168,10 @@ void Explorer::reset(int64_t t_us) {
   h_corridor_ = h_wall_ = 0.0f;
   from_stall_ = false;
   blocked_stop_ = false;
+  blocked_at_ = {};
+  blocked_next_ = 0;
+  blocked_react_us_ = -1;
+  blocked_back_ = 0;
   reset_lateral();
   next_left_first_ = cfg_.probe_left_first;
   ring_head_ = ring_count_ = 0;
@@ -768,6 +776,76 @@ void Explorer::finish_side_probe(const Input& in, float h) {
   start_turn(State::turn, side * kPi / 2.0, Reason::go_straight, in.t_us);
 }
 
+// The reaction to a blocked path, at most once per blocked_retry_s. Forward motion blocked:
+// remember the place just ahead, back off (blocked_back_off_m) and then treat the way ahead
+// as an end (probe the sides, take an open one or turn back). A rotation blocked: back off and
+// scan again. Reversing blocked too: what would follow the back-off, at once. True when the
+// explorer reacted (the state changed).
+bool Explorer::on_path_blocked(const Input& in, int64_t t) {
+  if (blocked_react_us_ >= 0 &&
+      static_cast<float>(static_cast<double>(t - blocked_react_us_) * 1e-6) < cfg_.blocked_retry_s)
+    return false;
+  const bool forward = state_ == State::follow || state_ == State::approach ||
+                       (state_ == State::side_advance && (advance_phase_ == 1 || advance_phase_ == 4));
+  const bool rotating = state_ == State::turn || state_ == State::turn_around || state_ == State::probe_first ||
+                        state_ == State::probe_second || state_ == State::scan ||
+                        (state_ == State::side_advance && (advance_phase_ == 0 || advance_phase_ == 2 ||
+                                                           advance_phase_ == 3));
+  const bool reversing = state_ == State::back_off;
+  if (!in.path_blocked && !forward) return false;  // a remembered place matters only ahead
+  if (!forward && !rotating && !reversing) return false;
+  blocked_react_us_ = t;
+  ++stats_.blocked;
+  if (forward) {
+    const double ahead = 0.6;  // the obstacle: about the stop distance beyond the footprint's front
+    BlockedPlace& b = blocked_at_[static_cast<size_t>(blocked_next_)];
+    b.x = in.odom.x_m + ahead * std::cos(in.odom.theta_rad);
+    b.y = in.odom.y_m + ahead * std::sin(in.odom.theta_rad);
+    b.t_us = t;
+    blocked_next_ = (blocked_next_ + 1) % kBlockedPlaces;
+  }
+  if (reversing) {  // the rear is blocked as well: go on without the back-off
+    const uint8_t was = blocked_back_;
+    blocked_back_ = 0;
+    if (was == 1) {
+      ++stats_.ends;
+      blocked_stop_ = true;
+      enter(State::stop_at_end, Reason::path_blocked, t);
+    } else {
+      scan_for_junction_ = false;
+      start_scan(Reason::path_blocked, t);
+    }
+    return true;
+  }
+  back_x_ = in.odom.x_m;
+  back_y_ = in.odom.y_m;
+  blocked_back_ = forward ? 1 : 2;
+  if (cfg_.blocked_back_off_m <= 0.0f && forward) {
+    blocked_back_ = 0;
+    ++stats_.ends;
+    blocked_stop_ = true;
+    enter(State::stop_at_end, Reason::path_blocked, t);
+    return true;
+  }
+  enter(State::back_off, Reason::path_blocked, t);
+  return true;
+}
+
+// Following towards a place found blocked within blocked_memory_s: within blocked_radius_m
+// and less than 35 degrees off the heading.
+bool Explorer::heading_into_blocked_place(const Input& in, int64_t t) const {
+  if (state_ != State::follow && state_ != State::approach) return false;
+  for (const BlockedPlace& b : blocked_at_) {
+    if (b.t_us < 0 || static_cast<float>(static_cast<double>(t - b.t_us) * 1e-6) > cfg_.blocked_memory_s) continue;
+    const double dx = b.x - in.odom.x_m, dy = b.y - in.odom.y_m;
+    const double d = std::sqrt(dx * dx + dy * dy);
+    if (d > static_cast<double>(cfg_.blocked_radius_m) || d < 1e-6) continue;
+    const double cosb = (dx * std::cos(in.odom.theta_rad) + dy * std::sin(in.odom.theta_rad)) / d;
+    if (cosb > 0.819) return true;  // cos 35 deg
+  }
+  return false;
+}
+
 Command Explorer::step(const Input& in) {
   const int64_t t = in.t_us;
   float dt = last_t_us_ < 0 ? 0.0f : static_cast<float>(static_cast<double>(t - last_t_us_) * 1e-6);
@@ -782,15 +860,10 @@ Command Explorer::step(const Input& in) {
   if (p.valid && p.heading_valid) last_valid_us_ = t;
 
   Command c{};
-  // The safety layer has held a protective stop too long: the way ahead is blocked. Waiting
-  // does not help; treat it as the end of the corridor (probe the sides, take an open one or
-  // turn around). Only the states that drive forward react; turns in place are not blocked.
-  if (in.path_blocked && (state_ == State::follow || state_ == State::approach ||
-                          (state_ == State::side_advance && (advance_phase_ == 1 || advance_phase_ == 4)))) {
-    ++stats_.ends;
-    ++stats_.blocked;
-    blocked_stop_ = true;
-    enter(State::stop_at_end, Reason::path_blocked, t);
+  // The safety layer has held a protective stop too long (its bounded wait for something
+  // that moves is over), or the robot follows towards a place found blocked a short while ago.
+  if ((in.path_blocked || heading_into_blocked_place(in, t)) && on_path_blocked(in, t)) {
+    c = {};
   }
   switch (state_) {
     case State::startup: {
@@ -1014,10 +1087,20 @@ Command Explorer::step(const Input& in) {
     }
     case State::back_off: {
       const double dx = in.odom.x_m - back_x_, dy = in.odom.y_m - back_y_;
-      if (std::sqrt(dx * dx + dy * dy) >= static_cast<double>(cfg_.back_off_m) ||
-          elapsed_s(t) > cfg_.back_off_timeout_s) {
-        scan_for_junction_ = false;
-        start_scan(Reason::backed_off, t);
+      const float goal = blocked_back_ != 0 ? cfg_.blocked_back_off_m : cfg_.back_off_m;
+      const float limit = blocked_back_ != 0 ? cfg_.back_off_timeout_s + goal / cfg_.back_off_speed_mps
+                                             : cfg_.back_off_timeout_s;
+      if (std::sqrt(dx * dx + dy * dy) >= static_cast<double>(goal) || elapsed_s(t) > limit) {
+        if (blocked_back_ == 1) {  // forward was blocked: the way ahead counts as an end
+          blocked_back_ = 0;
+          ++stats_.ends;
+          blocked_stop_ = true;
+          enter(State::stop_at_end, Reason::path_blocked, t);
+        } else {
+          blocked_back_ = 0;
+          scan_for_junction_ = false;
+          start_scan(Reason::backed_off, t);
+        }
       } else {
         c = {-cfg_.back_off_speed_mps, 0.0f};
       }

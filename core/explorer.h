@@ -201,6 +201,16 @@ struct ExplorerConfig {
   float back_off_m = 0.25f;
   float back_off_speed_mps = 0.10f;
   float back_off_timeout_s = 4.0f;
+  // A blocked path (Input::path_blocked: the safety layer has held a protective stop for
+  // safety.blocked_after_s, the bounded wait for something that moves to pass): reverse this
+  // far (the layer checks the rear) to give a waiting person room, then probe the sides and
+  // take an open one or turn back; a rotation blocked that long backs off and scans again.
+  // The blocked place (odometry, just ahead of the robot) is remembered for blocked_memory_s:
+  // following towards it within blocked_radius_m reacts as a blocked path again at once.
+  float blocked_back_off_m = 0.5f;
+  float blocked_memory_s = 60.0f;
+  float blocked_radius_m = 1.2f;
+  float blocked_retry_s = 5.0f;       // at most one reaction per this long
   float startup_timeout_s = 3.0f;
   int startup_valid_frames = 5;
   // Optional junction classifier.
@@ -337,6 +347,15 @@ class Explorer {
   int64_t stall_since_us_ = -1;
   bool from_stall_ = false;
   bool blocked_stop_ = false;  // stop_at_end entered for a blocked path (keep h_wall_)
+  // Blocked places (odometry frame) and the reaction to a blocked path.
+  struct BlockedPlace { double x = 0.0, y = 0.0; int64_t t_us = -1; };
+  static constexpr int kBlockedPlaces = 8;
+  std::array<BlockedPlace, kBlockedPlaces> blocked_at_{};
+  int blocked_next_ = 0;
+  int64_t blocked_react_us_ = -1;  // last reaction
+  uint8_t blocked_back_ = 0;       // back_off for a blocked path: 1 forward was blocked, 2 a rotation
+  bool on_path_blocked(const Input& in, int64_t t);
+  [[nodiscard]] bool heading_into_blocked_place(const Input& in, int64_t t) const;
   float h_corridor_ = 0.0f;    // max entropy seen facing down the current corridor
   float h_wall_ = 0.0f;        // entropy facing the end wall at the stop
   bool has_corridor_h_ = false;

@@ -491,58 +491,128 @@ TEST(Explorer, LateralCueIsForgottenInANewCorridor) {
 
 // --- path blocked (the safety layer's lasting protective stop, issue 10) -----------------
 
-TEST(Explorer, PathBlockedInFollowProbesTheSidesAndTakesAnOpenOne) {
+TEST(Explorer, PathBlockedInFollowBacksOffThenProbesTheSidesAndTakesAnOpenOne) {
   Harness h;
   h.to_follow();
   ASSERT_EQ(h.ex.state(), State::follow);
   const Scene scene{{-kPi / 2}};  // an opening on the right; ahead is open but blocked
   h.script = [scene](Harness& hh) {
     hh.p = Harness::corridor(10.0f);
-    if (hh.ex.state() != State::follow) {
+    if (hh.ex.state() != State::follow && hh.ex.state() != State::back_off) {
       hh.p.heading_valid = false;
       hh.p.entropy = scene.entropy(hh.odom.theta_rad);
     }
   };
+  const double x0 = h.odom.x_m;
   h.blocked = true;
   h.step();
-  EXPECT_EQ(h.ex.state(), State::stop_at_end);
-  EXPECT_TRUE(h.saw(State::follow, State::stop_at_end, Reason::path_blocked));
+  EXPECT_EQ(h.ex.state(), State::back_off);
+  EXPECT_TRUE(h.saw(State::follow, State::back_off, Reason::path_blocked));
   EXPECT_STREQ(reason_name(Reason::path_blocked), "path_blocked");
   EXPECT_EQ(h.ex.stats().blocked, 1u);
-  h.blocked = false;  // the stop is released once the robot turns away
+  h.blocked = false;  // the layer lets the robot reverse (its rear is clear)
+  ASSERT_TRUE(h.run_until(State::stop_at_end, 10.0));
+  EXPECT_TRUE(h.saw(State::back_off, State::stop_at_end, Reason::path_blocked));
+  EXPECT_NEAR(x0 - h.odom.x_m, h.cfg.blocked_back_off_m, 0.05) << "backed off to give room";
   ASSERT_TRUE(h.run_until(State::follow, 20.0));
   EXPECT_TRUE(h.saw(State::probe_second, State::follow, Reason::second_side_open));
   EXPECT_NEAR(h.odom.theta_rad, -kPi / 2, 4.0 * kDeg);
 }
 
-TEST(Explorer, PathBlockedWithBothSidesWallsTurnsAround) {
+TEST(Explorer, PathBlockedWithBothSidesWallsTurnsBack) {
   Harness h;
   h.to_follow();
   h.script = [](Harness& hh) {
     hh.p = Harness::corridor(10.0f);
-    if (hh.ex.state() != State::follow) {
+    if (hh.ex.state() != State::follow && hh.ex.state() != State::back_off) {
       hh.p.heading_valid = false;
       hh.p.entropy = 3.0f;  // walls either side (and an obstacle ahead)
     }
   };
   h.blocked = true;
-  ASSERT_TRUE(h.run_until(State::turn_around, 20.0));
-  EXPECT_TRUE(h.saw(State::follow, State::stop_at_end, Reason::path_blocked));
+  h.step();
+  h.blocked = false;
+  ASSERT_TRUE(h.run_until(State::turn_around, 30.0));
+  EXPECT_TRUE(h.saw(State::follow, State::back_off, Reason::path_blocked));
   EXPECT_TRUE(h.saw(State::probe_second, State::turn_around, Reason::dead_end));
   ASSERT_TRUE(h.run_until(State::follow, 10.0));
   EXPECT_NEAR(std::fabs(h.odom.theta_rad), kPi, 4.0 * kDeg);
-  EXPECT_EQ(h.ex.stats().blocked, 1u) << "turns in place are not blocked";
+  EXPECT_EQ(h.ex.stats().blocked, 1u);
 }
 
-TEST(Explorer, PathBlockedIsIgnoredWhileTurningInPlace) {
+TEST(Explorer, AReversingRobotBlockedBehindGoesOnWithoutTheBackOff) {
+  Harness h;
+  h.to_follow();
+  use_scene(h, Scene{{}});
+  h.blocked = true;
+  h.translates = false;  // neither forward nor back
+  h.step();
+  ASSERT_EQ(h.ex.state(), State::back_off);
+  ASSERT_TRUE(h.run_until(State::stop_at_end, h.cfg.blocked_retry_s + 0.5));
+  EXPECT_TRUE(h.saw(State::back_off, State::stop_at_end, Reason::path_blocked));
+  EXPECT_EQ(h.ex.stats().blocked, 2u);
+}
+
+TEST(Explorer, ABlockedRotationBacksOffAndScansAgain) {
   Harness h;
   to_end(h);
   use_scene(h, Scene{{kPi / 2}});
   ASSERT_TRUE(h.run_until(State::probe_first, h.cfg.stop_timeout_s + 0.5));
+  h.blocked = true;  // the turn's sweep is blocked (a person beside the robot)
+  h.step();
+  EXPECT_EQ(h.ex.state(), State::back_off);
+  EXPECT_TRUE(h.saw(State::probe_first, State::back_off, Reason::path_blocked));
+  EXPECT_EQ(h.ex.stats().blocked, 1u);
+  h.blocked = false;
+  ASSERT_TRUE(h.run_until(State::scan, 10.0));
+  EXPECT_TRUE(h.saw(State::back_off, State::scan, Reason::backed_off));
+}
+
+TEST(Explorer, ABlockedPlaceIsNotDrivenIntoAgainWhileRemembered) {
+  Harness h;
+  h.to_follow();
+  use_scene(h, Scene{{}});  // walls either side everywhere: blocked ahead means turning back
   h.blocked = true;
-  h.run(0.5);
-  EXPECT_EQ(h.ex.state(), State::probe_first);
-  EXPECT_EQ(h.ex.stats().blocked, 0u);
+  h.step();
+  h.blocked = false;
+  ASSERT_TRUE(h.run_until(State::turn_around, 30.0));
+  ASSERT_TRUE(h.run_until(State::follow, 10.0));  // heading back, away from the blocked place
+  h.run(2.0);
+  // An end behind: turn back towards the blocked place (which the layer no longer reports).
+  h.script = nullptr;
+  h.p = Harness::corridor(1.4f);
+  ASSERT_TRUE(h.run_until(State::stop_at_end, 5.0));
+  use_scene(h, Scene{{}});
+  ASSERT_TRUE(h.run_until(State::turn_around, 30.0));
+  ASSERT_TRUE(h.run_until(State::follow, 10.0));
+  EXPECT_NEAR(std::fabs(h.odom.theta_rad), 0.0, 5.0 * kDeg);
+  const size_t before = h.log.size();
+  ASSERT_TRUE(h.run_until(State::back_off, 20.0)) << "reacts before the layer has to stop it";
+  EXPECT_EQ(h.log.back().reason, Reason::path_blocked);
+  EXPECT_GT(h.log.size(), before);
+  EXPECT_EQ(h.ex.stats().blocked, 2u);
+}
+
+TEST(Explorer, ABlockedPlaceIsForgottenAfterTheMemory) {
+  ExplorerConfig c;
+  c.blocked_memory_s = 1.0f;
+  Harness h(c);
+  h.to_follow();
+  use_scene(h, Scene{{}});
+  h.blocked = true;
+  h.step();
+  h.blocked = false;
+  ASSERT_TRUE(h.run_until(State::turn_around, 30.0));
+  ASSERT_TRUE(h.run_until(State::follow, 10.0));
+  h.run(2.0);
+  h.script = nullptr;
+  h.p = Harness::corridor(1.4f);
+  ASSERT_TRUE(h.run_until(State::stop_at_end, 5.0));
+  use_scene(h, Scene{{}});
+  ASSERT_TRUE(h.run_until(State::turn_around, 30.0));
+  ASSERT_TRUE(h.run_until(State::follow, 10.0));
+  h.run(8.0);  // past the place
+  EXPECT_EQ(h.ex.stats().blocked, 1u);
 }
 
 TEST(Explorer, ProbeOrderAlternatesBetweenEnds) {
