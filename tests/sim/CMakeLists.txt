@@ -42,16 +42,19 @@ add_dependencies(lrnav_sim_serve_tests lrnav)
 lrnav_add_gtest(lrnav_sim_safety_tests SOURCES safety_fault.cpp LIBS lrnav_firmware lrnav_test_paths)
 
 # Closed loop with obstacles (30 simulated minutes per obstacle world) and the false-stop
-# check on the obstacle-free worlds. LRNAV_SIM_OBSTACLE_LOOP=OFF registers them disabled while
-# the explorer cannot pass them yet (docs/safety.md has the figures).
-set(LRNAV_SIM_OBSTACLE_LOOP OFF CACHE BOOL "Run the closed-loop obstacle and false-stop tests in ctest")
+# check on the obstacle-free worlds (about 45 s on the host). The cases that pass run by
+# default; those that do not meet their target yet are DISABLED_ in the source, with the
+# reason. LRNAV_SIM_OBSTACLE_LOOP=OFF registers them all disabled (slow trees).
+set(LRNAV_SIM_OBSTACLE_LOOP ON CACHE BOOL "Run the closed-loop obstacle and false-stop tests in ctest")
 add_executable(lrnav_sim_obstacle_loop_tests closed_loop_obstacles.cpp)
 target_link_libraries(lrnav_sim_obstacle_loop_tests PRIVATE lrnav_firmware lrnav_test_paths
   GTest::gtest GTest::gtest_main lrnav_warnings)
+# DISABLED is set only when the option is off: a DISABLED FALSE here would also re-enable the
+# DISABLED_ cases that gtest_discover_tests registers disabled.
 if(LRNAV_SIM_OBSTACLE_LOOP)
-  set(obstacle_loop_disabled FALSE)
+  gtest_discover_tests(lrnav_sim_obstacle_loop_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 1800 LABELS closed_loop)
 else()
-  set(obstacle_loop_disabled TRUE)
+  gtest_discover_tests(lrnav_sim_obstacle_loop_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 1800 LABELS closed_loop DISABLED TRUE)
 endif()
-gtest_discover_tests(lrnav_sim_obstacle_loop_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 1800 LABELS closed_loop DISABLED ${obstacle_loop_disabled})
