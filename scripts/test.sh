@@ -10,8 +10,10 @@
 #   4. a ThreadSanitizer tree with the tests that start threads (docs/reliability.md);
 #   5. the host suite: the whole suite under AddressSanitizer + UndefinedBehaviorSanitizer
 #      (-O1 -g) except the tests of step 3.
-# Steps 2-5 with LRNAV_CI_SANITIZERS=1 only; without it (the default for now) the host step is
-# one plain tree with the whole suite.
+# LRNAV_CI_SANITIZERS=0 replaces steps 2-5 by one plain RelWithDebInfo tree with the whole suite
+# (quicker, for a local check; CI runs the default, 1).
+# The trees that are only for CI use line tables (-g1), not full debug information: the code is
+# the same, sanitizer reports still name file and line, and the builds are about a third faster.
 # Each step's time is printed; the output ends with ctest's summary of the host suite.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -47,11 +49,10 @@ cmake --preset armhf >/dev/null
 cmake --build --preset armhf --target lrnav
 step_done "armhf build (lrnav)"
 
-# The sanitizer and fuzz steps (2-5 below) run with LRNAV_CI_SANITIZERS=1; by default the host
-# step is one plain tree with the whole suite (the fuzz corpora and regression inputs are
-# replayed there too, tests/fuzz_replay), until the extended run's time on a clean machine has
-# been measured against CI's 30-minute budget (docs/reliability.md).
-if [ "${LRNAV_CI_SANITIZERS:-0}" = 1 ]; then
+# The sanitizer and fuzz steps (2-5 below); with LRNAV_CI_SANITIZERS=0 the host step is one
+# plain tree with the whole suite (the fuzz corpora and regression inputs are replayed there
+# too, tests/fuzz_replay).
+if [ "${LRNAV_CI_SANITIZERS:-1}" = 1 ]; then
   echo "== fuzz targets (clang, libFuzzer, ASan + UBSan)"
   cmake --preset fuzz >/dev/null
   cmake --build --preset fuzz
@@ -77,18 +78,18 @@ if [ "${LRNAV_CI_SANITIZERS:-0}" = 1 ]; then
   # copied into its initramfs (no sanitizer runtime there, and too slow with one); the bench
   # contract is about the shipped binary. (The package test runs in the host suite: CPack builds
   # the whole tree first.)
-  cmake --preset default >/dev/null
-  cmake --build --preset default --target lrnav lrnav_benchmarks lrnav_alloc_count lrnav_alloc_probe \
+  cmake --preset ci-plain >/dev/null
+  cmake --build --preset ci-plain --target lrnav lrnav_benchmarks lrnav_alloc_count lrnav_alloc_probe \
     lrnav_base_alloc_probe lrnav_v4l2_vm_check lrnav_can_vm_check lrnav_can_sim_drives
   step_done "plain build (lrnav, benchmarks)"
   plain='^(instruction_budget|alloc_counter_self_test|sim_steady_state_allocations|base_no_heap_after_connect_.*|vm_v4l2|vm_can|bench_cli_contract)$'
-  log=build/default/ctest.log
-  ctest --preset default -R "$plain" >"$log" 2>&1 || { cat "$log"; failed+=("plain"); }
+  log=build/ci-plain/ctest.log
+  ctest --preset ci-plain -R "$plain" >"$log" 2>&1 || { cat "$log"; failed+=("plain"); }
   grep -E "^ *[0-9]+/[0-9]+ Test" "$log" || true
   grep -E "tests passed|tests failed out of" "$log" | tail -n 1
   # What the VM tests saw (formats captured from vivid, recovery after the module was
   # removed, CAN traffic): ctest keeps passing tests' output only in its log files.
-  for console in build/default/tests/vm/*/console.log build/default/tests/can/*/console.log; do
+  for console in build/ci-plain/tests/vm/*/console.log build/ci-plain/tests/can/*/console.log; do
     [ -f "$console" ] || continue
     echo "== VM log: $console (checks)"
     grep -aE "CHECK|LRNAV_VM_RESULT|format|recover|candump|vcan" "$console" | head -n 80 || true

@@ -3,12 +3,27 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# GoogleTest and GoogleMock are parsed once per tree, not once per test file: about half of a
+# test file's compile time is those headers (measured: a one-test file 38 s without, 18 s with
+# the precompiled header on a loaded machine), and CI compiles the suite in three trees.
+# A test program whose flags differ from this target's (another -O, a sanitizer) would make GCC
+# ignore the .gch and read the headers as text: slower, never wrong.
+option(LRNAV_TEST_PCH "Precompile the GoogleTest/GoogleMock headers once for all test programs" ON)
+if(LRNAV_TEST_PCH)
+  add_library(lrnav_test_pch OBJECT pch/test_pch.cpp)
+  target_link_libraries(lrnav_test_pch PRIVATE GTest::gtest GTest::gmock lrnav_warnings)
+  target_precompile_headers(lrnav_test_pch PRIVATE <gtest/gtest.h> <gmock/gmock.h> <string> <vector>)
+endif()
+
 # lrnav_add_gtest(<name> SOURCES ... [LIBS ...]): one gtest binary, its tests registered
 # with ctest one by one.
 function(lrnav_add_gtest name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main lrnav_warnings)
+  if(LRNAV_TEST_PCH)
+    target_precompile_headers(${name} REUSE_FROM lrnav_test_pch)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
