@@ -8,11 +8,18 @@ include(GoogleTest)
 # the precompiled header on a loaded machine), and CI compiles the suite in three trees.
 # A test program whose flags differ from this target's (another -O, a sanitizer) would make GCC
 # ignore the .gch and read the headers as text: slower, never wrong.
+# GCC 12 loses the system-header status of libstdc++ code read from a PCH, so its known false
+# positives inside <string> (-Warray-bounds, -Wstringop-overflow/-overread, -Wrestrict on
+# std::string copies and operator+) surface in test files; those four are off for test programs
+# built with the PCH (the shipped code, core/drivers/firmware, keeps every warning).
 option(LRNAV_TEST_PCH "Precompile the GoogleTest/GoogleMock headers once for all test programs" ON)
 if(LRNAV_TEST_PCH)
   add_library(lrnav_test_pch OBJECT pch/test_pch.cpp)
   target_link_libraries(lrnav_test_pch PRIVATE GTest::gtest GTest::gmock lrnav_warnings)
   target_precompile_headers(lrnav_test_pch PRIVATE <gtest/gtest.h> <gmock/gmock.h> <string> <vector>)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(lrnav_test_pch PRIVATE -Wno-array-bounds -Wno-stringop-overflow -Wno-stringop-overread -Wno-restrict)
+  endif()
 endif()
 
 # lrnav_add_gtest(<name> SOURCES ... [LIBS ...]): one gtest binary, its tests registered
@@ -23,6 +30,9 @@ function(lrnav_add_gtest name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main lrnav_warnings)
   if(LRNAV_TEST_PCH)
     target_precompile_headers(${name} REUSE_FROM lrnav_test_pch)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      target_compile_options(${name} PRIVATE -Wno-array-bounds -Wno-stringop-overflow -Wno-stringop-overread -Wno-restrict)
+    endif()
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()

@@ -1,1 +1,1 @@
-lrnav_add_gtest(lrnav_os_tests SOURCES test_sd_notify.cpp test_flight_recorder.cpp LIBS lrnav_os lrnav_test_paths)
+lrnav_add_gtest(lrnav_os_tests SOURCES test_sd_notify.cpp test_flight_recorder.cpp LIBS lrnav_test_support lrnav_os lrnav_test_paths)

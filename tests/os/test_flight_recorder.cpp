@@ -10,6 +10,7 @@
 #include <string>
 
 #include "drivers/os/flight_recorder.h"
+#include "tests/support/command.h"
 
 namespace lrnav::os {
 namespace {
@@ -155,16 +156,6 @@ TEST(FlightRecorder, SurvivesSigkillAtRandomMoments) {
 namespace lrnav::os {
 namespace {
 
-std::string run(const std::string& cmd, int* status) {
-  std::string out;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  *status = ::pclose(p);
-  return out;
-}
-
 TEST(LrnavLog, PrintsRecorderFileAsCsvAndRejectsOtherFiles) {
   const std::string path = temp_path("cli");
   {
@@ -181,15 +172,16 @@ TEST(LrnavLog, PrintsRecorderFileAsCsvAndRejectsOtherFiles) {
     ASSERT_TRUE(fr.append(e).ok());
   }
   const std::string lrnav = LRNAV_LRNAV_CMD;
-  int st = 0;
-  const std::string csv = run(lrnav + " log " + path + " 2>/dev/null", &st);
-  EXPECT_EQ(WEXITSTATUS(st), 0);
+  const test::CommandResult ok = test::run_command(lrnav + " log " + path + " 2>/dev/null");
+  const std::string& csv = ok.out;
+  EXPECT_EQ(ok.status, 0);
   EXPECT_EQ(csv.rfind("seq,t_s,kind,state", 0), 0u);
   EXPECT_NE(csv.find("\n1,0.033333,tick,1,"), std::string::npos) << csv;
   EXPECT_NE(csv.find(",event,"), std::string::npos);
   EXPECT_NE(csv.find("follow->stop: end  near"), std::string::npos) << csv;  // comma escaped
-  const std::string err = run(lrnav + " log /etc/hostname 2>&1", &st);
-  EXPECT_EQ(WEXITSTATUS(st), 2);
+  const test::CommandResult bad = test::run_command(lrnav + " log /etc/hostname 2>&1");
+  const std::string& err = bad.out;
+  EXPECT_EQ(bad.status, 2);
   EXPECT_NE(err.find("not a flight-recorder file"), std::string::npos) << err;
   ::unlink(path.c_str());
 }

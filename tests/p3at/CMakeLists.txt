@@ -4,7 +4,7 @@ lrnav_add_gtest(lrnav_p3at_tests
   LIBS lrnav_drv_p3at lrnav_drv_p3at_sim lrnav_test_paths)
 
 # `lrnav base` end to end: the real executable against the simulated controller.
-lrnav_add_gtest(lrnav_cmd_base_tests SOURCES test_cmd_base.cpp LIBS lrnav_drv_p3at_sim lrnav_test_paths)
+lrnav_add_gtest(lrnav_cmd_base_tests SOURCES test_cmd_base.cpp LIBS lrnav_test_support lrnav_drv_p3at_sim lrnav_test_paths)
 add_dependencies(lrnav_cmd_base_tests lrnav)
 
 # No heap after connecting: the drivers' steady state under the LD_PRELOAD counter.

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "drivers/p3at_sim/sim_server.h"
+#include "tests/support/command.h"
 
 namespace lrnav {
 namespace {
@@ -18,22 +19,9 @@ namespace {
 using p3at_sim::SimController;
 using p3at_sim::SimServer;
 
-struct Outcome {
-  int status = -1;
-  std::string out;
-};
+using Outcome = test::CommandResult;
 
-Outcome run_lrnav(const std::string& args) {
-  Outcome r;
-  const std::string cmd = std::string(LRNAV_LRNAV_CMD) + " " + args + " 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[512];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) r.out.append(buf, n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+Outcome run_lrnav(const std::string& args) { return test::run_lrnav(args + " 2>/dev/null"); }
 
 // The number after "key": inside the object that starts at the first occurrence of scope.
 double json_number(const std::string& j, const std::string& scope, const std::string& key) {

@@ -30,18 +30,7 @@ TempDir::~TempDir() {
   }
 }
 
-RunResult run(const std::string& cmd) {
-  RunResult r;
-  const std::string full = "(" + cmd + ") 2>&1";
-  std::FILE* p = ::popen(full.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int st = ::pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+RunResult run(const std::string& cmd) { return lrnav::test::run_command("(" + cmd + ") 2>&1"); }
 
 RunResult lrnav(const std::string& args) { return run(std::string(LRNAV_LRNAV_CMD) + " " + args); }
 

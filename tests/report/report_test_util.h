@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "tests/support/command.h"
+
 namespace lrnav::report::test {
 
 // A fresh folder under /tmp, removed by the destructor.
@@ -20,13 +22,10 @@ class TempDir {
   std::string path_;
 };
 
-struct RunResult {
-  int status = -1;  // exit status, -1 when it did not exit normally
-  std::string out;  // stdout and stderr
-};
-// Runs a shell command line, capturing its output.
+using RunResult = lrnav::test::CommandResult;
+// Runs a shell command line, capturing its standard output and error.
 RunResult run(const std::string& cmd);
-// Runs `lrnav <args>` (LRNAV_LRNAV_CMD, emulator-aware).
+// Runs `lrnav <args>` (LRNAV_LRNAV_CMD, emulator-aware), standard output and error.
 RunResult lrnav(const std::string& args);
 
 std::string read_text(const std::string& path);

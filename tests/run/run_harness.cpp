@@ -248,14 +248,4 @@ std::string largest_mappings(pid_t pid, int n) {
   return out;
 }
 
-int run_command(const std::string& cmd, std::string& out) {
-  out.clear();
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return -1;
-  char buf[4096];
-  while (size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int st = ::pclose(p);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
 }  // namespace lrnav::test

@@ -107,7 +107,5 @@ std::string read_file(const std::string& path);
 long proc_status_kb(pid_t pid, const char* field);
 // The n largest resident mappings of /proc/PID/smaps, "rss_kB name" per line (by file).
 std::string largest_mappings(pid_t pid, int n);
-// Runs a shell command; its stdout and exit status.
-int run_command(const std::string& cmd, std::string& out);
 
 }  // namespace lrnav::test

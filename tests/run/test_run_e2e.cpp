@@ -25,6 +25,7 @@
 #include "drivers/p3at/protocol.h"
 #include "drivers/p3at_sim/sim_server.h"
 #include "run_harness.h"
+#include "tests/support/command.h"
 
 namespace lrnav {
 namespace {
@@ -176,6 +177,9 @@ TEST_F(Run, ExploresNotifiesAndStopsTheMotorsOnSigterm) {
   EXPECT_GT(last_disable, last_rvel);
   EXPECT_GT(last_disable, last_enable1);
   EXPECT_GT(last_close, last_disable);
+  // The tap sees the bytes before the simulated controller's thread has read them: give it
+  // a moment (on a loaded machine the last ENABLE 0 can still be in the pipe).
+  wait_for([&] { return !server_.with([](SimController& c) { return c.motors_enabled(); }); }, 1000);
   EXPECT_FALSE(server_.with([](SimController& c) { return c.motors_enabled(); }));
   EXPECT_EQ(server_.with([](SimController& c) { return c.target_v_mps(); }), 0.0f);
   EXPECT_EQ(server_.with([](SimController& c) { return c.target_w_radps(); }), 0.0f);
@@ -185,8 +189,9 @@ TEST_F(Run, ExploresNotifiesAndStopsTheMotorsOnSigterm) {
   EXPECT_NE(err.find("<5>run: SIGTERM: stopping the motors"), std::string::npos) << err;
 
   // The flight recorder reads back with `lrnav log`: ticks, events, task statistics.
-  std::string csv;
-  ASSERT_EQ(test::run_command(std::string(LRNAV_LRNAV_CMD) + " log " + (dir_ / "flight.bin") + " 2>/dev/null", csv), 0);
+  const test::CommandResult readback = test::run_lrnav("log " + (dir_ / "flight.bin") + " 2>/dev/null");
+  ASSERT_EQ(readback.status, 0);
+  const std::string& csv = readback.out;
   size_t ticks = 0, tasks = 0, events = 0;
   bool started = false, stopped = false, transition = false, moved = false;
   std::istringstream in(csv);

@@ -34,7 +34,7 @@ lrnav_add_gtest(lrnav_served_robot_tests SOURCES served_robot_test.cpp LIBS lrna
 
 # lrnav sim --serve-p3at end to end: the executable serves over loopback TCP in real time and
 # lrnav base drives it (SimServe.* is left out of the qemu-user run, scripts/test.sh).
-lrnav_add_gtest(lrnav_sim_serve_tests SOURCES serve_cli_test.cpp LIBS lrnav_drv_p3at lrnav_test_paths)
+lrnav_add_gtest(lrnav_sim_serve_tests SOURCES serve_cli_test.cpp LIBS lrnav_test_support lrnav_drv_p3at lrnav_test_paths)
 add_dependencies(lrnav_sim_serve_tests lrnav)
 
 # The protective layer in the closed loop (issue #10): the sonar-silence fault test (stop

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "drivers/p3at/protocol.h"
+#include "tests/support/command.h"
 
 extern char** environ;
 
@@ -41,22 +42,9 @@ std::string slurp(const std::string& path) {
   return ss.str();
 }
 
-struct Outcome {
-  int status = -1;
-  std::string out;
-};
+using Outcome = test::CommandResult;
 
-Outcome run_lrnav(const std::string& args) {
-  Outcome r;
-  const std::string cmd = std::string(LRNAV_LRNAV_CMD) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[512];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) r.out.append(buf, n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+Outcome run_lrnav(const std::string& args) { return test::run_lrnav(args + " 2>&1"); }
 
 // The number after "key": after the first occurrence of "scope" (or from the start).
 double json_number(const std::string& j, const std::string& scope, const std::string& key) {
