@@ -25,42 +25,80 @@ constexpr float kInvS02 = 1.0f / kS02;
 constexpr float kS0C0 = 0.2036f;  // s0 sqrt(1 - s0^2) = 0.20336, rounded up: the support may only grow
 constexpr float kUnbounded = 1e9f;
 
+// Lane-wise square root, minimum and maximum (GCC's vector extensions have no square root;
+// the four scalar roots are all the edge stage needs, on whole groups of edges).
+inline simd::f32x4 sqrt4(simd::f32x4 v) {
+  return simd::f32x4{std::sqrt(v[0]), std::sqrt(v[1]), std::sqrt(v[2]), std::sqrt(v[3])};
+}
+inline simd::f32x4 min4(simd::f32x4 a, simd::f32x4 b) { return a < b ? a : b; }
+inline simd::f32x4 max4(simd::f32x4 a, simd::f32x4 b) { return a > b ? a : b; }
+
 // Sobel gradients of the interior pixels (zero on the border rows and columns), from the
-// column sums s = a + 2b + c and differences d = c - a of each row's three rows, in float
-// lanes of four (exact: |g| <= 1020). Returns the largest squared magnitude.
+// column sums s = a + 2b + c and differences d = c - a of each row's three rows, in int16
+// lanes of eight (|s| <= 1020, |g| <= 1020), converted to float for the products (exact).
+// Returns the largest squared magnitude.
+using i16x8 = int16_t __attribute__((vector_size(16)));
+
+inline i16x8 load16(const int16_t* p) {
+  i16x8 v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store16(int16_t* p, i16x8 v) { __builtin_memcpy(p, &v, sizeof v); }
+
+// Eight int16 lanes as two float vectors: interleaving a lane with itself and shifting the
+// 32-bit lane right by 16 sign-extends it (punpcklwd + psrad on SSE2, zip + sshr on NEON).
+inline void widen_i16(i16x8 v, float* out) {
+  using namespace simd;
+  const i32x4 lo = reinterpret_cast<i32x4>(__builtin_shufflevector(v, v, 0, 0, 1, 1, 2, 2, 3, 3)) >> 16;
+  const i32x4 hi = reinterpret_cast<i32x4>(__builtin_shufflevector(v, v, 4, 4, 5, 5, 6, 6, 7, 7)) >> 16;
+  store(out, __builtin_convertvector(lo, f32x4));
+  store(out + 4, __builtin_convertvector(hi, f32x4));
+}
+
 template <int W, int H>
 float sobel(const Frame<W, H>& f, float* gx, float* gy, float* m2) {
   using namespace simd;
-  static_assert((W * H) % 16 == 0);
-  float img[W * H];
-  for (int i = 0; i < W * H; i += 16) widen_u8(f.px.data() + i, img + i);
+  static_assert((W * H) % 16 == 0 && W % 8 == 0);
+  int16_t img[W * H];
+  for (int i = 0; i < W * H; i += 16) {
+    u8x16 v;
+    __builtin_memcpy(&v, f.px.data() + i, sizeof v);
+    const u8x16 z{};
+    store16(img + i, reinterpret_cast<i16x8>(
+        __builtin_shufflevector(v, z, 0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23)));
+    store16(img + i + 8, reinterpret_cast<i16x8>(
+        __builtin_shufflevector(v, z, 8, 24, 9, 25, 10, 26, 11, 27, 12, 28, 13, 29, 14, 30, 15, 31)));
+  }
   f32x4 mx = splat(0.0f);
   for (int x = 0; x < W; ++x) {
     gx[x] = gy[x] = m2[x] = 0.0f;
     gx[(H - 1) * W + x] = gy[(H - 1) * W + x] = m2[(H - 1) * W + x] = 0.0f;
   }
+  const i16x8 z16{};
   for (int y = 1; y < H - 1; ++y) {
-    const float* a = img + (y - 1) * W;
-    const float* b = img + y * W;
-    const float* c = img + (y + 1) * W;
-    float sp[W + 8], dp[W + 8];  // padded by 4 on both sides
-    store(sp, splat(0.0f));
-    store(dp, splat(0.0f));
-    store(sp + W + 4, splat(0.0f));
-    store(dp + W + 4, splat(0.0f));
-    for (int x = 0; x < W; x += 4) {
-      const f32x4 va = load(a + x), vb = load(b + x), vc = load(c + x);
-      store(sp + 4 + x, va + 2.0f * vb + vc);
-      store(dp + 4 + x, vc - va);
+    const int16_t* a = img + (y - 1) * W;
+    const int16_t* b = img + y * W;
+    const int16_t* c = img + (y + 1) * W;
+    int16_t sp[W + 16], dp[W + 16];  // padded by 8 on both sides
+    store16(sp, z16);
+    store16(dp, z16);
+    store16(sp + W + 8, z16);
+    store16(dp + W + 8, z16);
+    for (int x = 0; x < W; x += 8) {
+      const i16x8 va = load16(a + x), vb = load16(b + x), vc = load16(c + x);
+      store16(sp + 8 + x, va + vb + vb + vc);
+      store16(dp + 8 + x, vc - va);
     }
     float* ox = gx + y * W;
     float* oy = gy + y * W;
     float* om = m2 + y * W;
-    for (int x = 0; x < W; x += 4) {
-      const f32x4 u = load(sp + 5 + x) - load(sp + 3 + x);
-      const f32x4 v = load(dp + 3 + x) + 2.0f * load(dp + 4 + x) + load(dp + 5 + x);
-      store(ox + x, u);
-      store(oy + x, v);
+    for (int x = 0; x < W; x += 8) {
+      const i16x8 u = load16(sp + 9 + x) - load16(sp + 7 + x);
+      const i16x8 d = load16(dp + 8 + x);
+      const i16x8 v = load16(dp + 7 + x) + d + d + load16(dp + 9 + x);
+      widen_i16(u, ox + x);
+      widen_i16(v, oy + x);
     }
     ox[0] = oy[0] = ox[W - 1] = oy[W - 1] = 0.0f;
     for (int x = 0; x < W; x += 4) {
@@ -117,11 +155,11 @@ void phase_edges(const Frame<W, H>& f, float horizon_row, PhaseEdges<W, H>& e) {
   for (int y = 1; y < H - 1; ++y) {
     const float lever = horizon_row - static_cast<float>(y);
     if (lever < kMinLever && lever > -kMinLever) continue;
-    const float lever2 = lever * lever;
-    const float abs_lever = lever < 0.0f ? -lever : lever;
     for (int x = 0; x < W; x += 4) {
       const int i = y * W + x;
       const f32x4 m = load(m2 + i);
+      const i32x4 strong = m >= thr2;
+      if (!any(strong)) continue;  // most groups: no edge pixel, no tensor needed
       const f32x4 jxx = load(hxx + i - W) + load(hxx + i) + load(hxx + i + W);
       const f32x4 jxy = load(hxy + i - W) + load(hxy + i) + load(hxy + i + W);
       const f32x4 jyy = load(hyy + i - W) + load(hyy + i) + load(hyy + i + W);
@@ -130,39 +168,64 @@ void phase_edges(const Frame<W, H>& f, float horizon_row, PhaseEdges<W, H>& e) {
       const f32x4 d2 = dd * dd;
       const i32x4 steep = (dd > zero) & (d2 > cmax2 * r2);  // within 15 deg of vertical
       const i32x4 flat = (dd < zero) & (d2 > cmin2 * r2);   // within 10 deg of horizontal
-      const i32x4 keep = (m >= thr2) & (tr > zero) & (r2 > zero) & ~steep & ~flat;
+      const i32x4 keep = strong & (tr > zero) & (r2 > zero) & ~steep & ~flat;
       if (!any(keep)) continue;
+      // Kept pixels are appended with their raw quantities (the lists double as scratch:
+      // x, lever, Jxx - Jyy, Jxy, |g|^2, r^2, trace); the per-edge stage below turns them
+      // into the edge parameters four edges at a time.
       for (int l = 0; l < 4; ++l) {
         if (!keep[l]) continue;
-        const float r = std::sqrt(r2[l]);
-        const float c2 = dd[l] / r;  // cos 2t, t the gradient angle
-        // Edge direction (ex, ey) = (-sin t, cos t); ey^2 = (1 + c2) / 2; tan t from the
-        // double angle: tan t = sin 2t / (1 + cos 2t) = 2 Jxy / (r + Jxx - Jyy).
-        const float ey2 = 0.5f * (1.0f + c2);
-        const float tan_t = 2.0f * jxy[l] / (r + dd[l]);
-        const float uc = -tan_t * lever;  // the edge line meets the horizon at x + uc
-        const int k = e.n;
-        const float xf = static_cast<float>(x + l);
-        e.x[k] = xf;
-        e.lever2[k] = lever2;
-        e.uc[k] = uc;
-        e.f[k] = ey2 * kInvS02;
-        e.w[k] = std::sqrt(m[l]) * r / tr[l];
-        // Support: ey^2 (u - uc)^2 < s0^2 (u^2 + L^2) is (ey^2 - s0^2) u^2 - 2 ey^2 uc u + ... < 0,
-        // whose discriminant reduces to s0^2 L^2 (1 - s0^2) since ey^2 uc^2 = ex^2 L^2.
-        const float a = ey2 - kS02;
-        if (a > 1e-6f) {
-          const float mid = ey2 * uc / a, half = abs_lever * kS0C0 / a;
-          e.lo[k] = xf + mid - half;
-          e.hi[k] = xf + mid + half;
-        } else {
-          e.lo[k] = -kUnbounded;
-          e.hi[k] = kUnbounded;
-        }
-        e.total += e.w[k];
-        ++e.n;
+        const int k = e.n++;
+        e.x[k] = static_cast<float>(x + l);
+        e.lever2[k] = lever;
+        e.uc[k] = dd[l];
+        e.f[k] = jxy[l];
+        e.w[k] = m[l];
+        e.lo[k] = r2[l];
+        e.hi[k] = tr[l];
       }
     }
+  }
+  // Pad to a whole group of four with a harmless pixel (finite results), then compute the
+  // parameters of every edge in float lanes. Same operations, same order as one edge at a
+  // time: the parameters are bit for bit those of the scalar formulas.
+  const int n4 = (e.n + 3) & ~3;
+  for (int k = e.n; k < n4; ++k) {
+    e.x[k] = 0.0f; e.lever2[k] = 2.0f; e.uc[k] = 1.0f; e.f[k] = 0.0f;
+    e.w[k] = 1.0f; e.lo[k] = 1.0f; e.hi[k] = 1.0f;
+  }
+  const i32x4 unbounded_lo = reinterpret_cast<i32x4>(splat(-kUnbounded));
+  const i32x4 unbounded_hi = reinterpret_cast<i32x4>(splat(kUnbounded));
+  for (int k = 0; k < n4; k += 4) {
+    const f32x4 xf = load(&e.x[k]), lever = load(&e.lever2[k]), dd = load(&e.uc[k]);
+    const f32x4 jxy = load(&e.f[k]), m = load(&e.w[k]), r2 = load(&e.lo[k]), tr = load(&e.hi[k]);
+    const f32x4 r = sqrt4(r2);
+    const f32x4 c2 = dd / r;  // cos 2t, t the gradient angle
+    // Edge direction (ex, ey) = (-sin t, cos t); ey^2 = (1 + c2) / 2; tan t from the
+    // double angle: tan t = sin 2t / (1 + cos 2t) = 2 Jxy / (r + Jxx - Jyy).
+    const f32x4 ey2 = 0.5f * (1.0f + c2);
+    const f32x4 tan_t = 2.0f * jxy / (r + dd);
+    const f32x4 uc = -tan_t * lever;  // the edge line meets the horizon at x + uc
+    const f32x4 w = sqrt4(m) * r / tr;
+    // Support: ey^2 (u - uc)^2 < s0^2 (u^2 + L^2) is (ey^2 - s0^2) u^2 - 2 ey^2 uc u + ... < 0,
+    // whose discriminant reduces to s0^2 L^2 (1 - s0^2) since ey^2 uc^2 = ex^2 L^2.
+    const f32x4 a = ey2 - kS02;
+    const f32x4 abs_lever = reinterpret_cast<f32x4>(reinterpret_cast<i32x4>(lever) & 0x7fffffff);
+    const f32x4 mid = ey2 * uc / a, half = abs_lever * kS0C0 / a;
+    const i32x4 bounded = a > splat(1e-6f);
+    const i32x4 lo = reinterpret_cast<i32x4>(xf + mid - half), hi = reinterpret_cast<i32x4>(xf + mid + half);
+    store(&e.lever2[k], lever * lever);
+    store(&e.uc[k], uc);
+    store(&e.f[k], ey2 * kInvS02);
+    store(&e.w[k], w);
+    store(&e.lo[k], reinterpret_cast<f32x4>((lo & bounded) | (unbounded_lo & ~bounded)));
+    store(&e.hi[k], reinterpret_cast<f32x4>((hi & bounded) | (unbounded_hi & ~bounded)));
+  }
+  for (int k = 0; k < e.n; ++k) e.total += e.w[k];  // in list order, as before
+  for (int k = e.n; k < n4; ++k) {  // the pad: no weight, empty support
+    e.w[k] = 0.0f;
+    e.lo[k] = kUnbounded;
+    e.hi[k] = -kUnbounded;
   }
 }
 
@@ -186,36 +249,73 @@ float phase_score(const PhaseEdges<W, H>& e, float horizon_row, float xv) {
 }
 
 namespace {
-// The vote of edge k at four columns xv (lanes), zero outside its support.
+// Four edges in float lanes. The last group of a list that is not a multiple of four is
+// filled with edges of no weight and an empty support.
+struct EdgeGroup {
+  simd::f32x4 x, uc, f, lever2, w, lo, hi;
+  float lo_min, hi_max;  // the union of the four supports
+};
+
 template <int W, int H>
-inline simd::f32x4 vote4(const PhaseEdges<W, H>& e, int k, simd::f32x4 xv) {
+inline EdgeGroup load_group(const PhaseEdges<W, H>& e, int k) {
   using namespace simd;
-  const f32x4 u = xv - splat(e.x[k]), du = u - splat(e.uc[k]);
-  return positive_part(splat(1.0f) - splat(e.f[k]) * du * du / (u * u + splat(e.lever2[k])));
+  EdgeGroup g;
+  if (k + 4 <= e.n) {
+    g.x = load(&e.x[k]); g.uc = load(&e.uc[k]); g.f = load(&e.f[k]); g.lever2 = load(&e.lever2[k]);
+    g.w = load(&e.w[k]); g.lo = load(&e.lo[k]); g.hi = load(&e.hi[k]);
+  } else {
+    g.x = g.uc = g.f = g.w = splat(0.0f);
+    g.lever2 = splat(1.0f);
+    g.lo = splat(kUnbounded);
+    g.hi = splat(-kUnbounded);
+    for (int l = 0; k + l < e.n; ++l) {
+      g.x[l] = e.x[k + l]; g.uc[l] = e.uc[k + l]; g.f[l] = e.f[k + l]; g.lever2[l] = e.lever2[k + l];
+      g.w[l] = e.w[k + l]; g.lo[l] = e.lo[k + l]; g.hi[l] = e.hi[k + l];
+    }
+  }
+  const f32x4 lo2 = min4(g.lo, __builtin_shufflevector(g.lo, g.lo, 2, 3, 0, 1));
+  const f32x4 hi2 = max4(g.hi, __builtin_shufflevector(g.hi, g.hi, 2, 3, 0, 1));
+  g.lo_min = lo2[0] < lo2[1] ? lo2[0] : lo2[1];
+  g.hi_max = hi2[0] > hi2[1] ? hi2[0] : hi2[1];
+  return g;
+}
+
+// w k(xv) of the four edges at one candidate column xv, zero outside each support.
+inline simd::f32x4 weighted_vote(const EdgeGroup& g, simd::f32x4 xv) {
+  using namespace simd;
+  const f32x4 u = xv - g.x, du = u - g.uc;
+  return g.w * positive_part(splat(1.0f) - g.f * du * du / (u * u + g.lever2));
 }
 }  // namespace
 
 template <int W, int H>
 void phase_profile(const PhaseEdges<W, H>& e, std::array<float, W>& out) {
   using namespace simd;
-  constexpr int NV = W / 4;
-  f32x4 acc[NV];
-  for (int j = 0; j < NV; ++j) acc[j] = splat(0.0f);
+  // Lanes are four consecutive columns starting at the first whole column of the edge's
+  // support (most supports are 8-16 columns wide; grouping edges instead would visit the
+  // union of four supports). The last window may run past the support (votes of zero) and
+  // past the frame (into the pad).
+  float acc[W + 4] = {};
   const f32x4 lane = {0.0f, 1.0f, 2.0f, 3.0f};
+  constexpr float kLast = static_cast<float>(W - 1);
   for (int k = 0; k < e.n; ++k) {
-    // The groups of four columns that meet the support [lo, hi].
-    const float lo = e.lo[k], hi = e.hi[k];
-    if (hi < 0.0f || lo > static_cast<float>(W - 1)) continue;
-    const int j0 = lo <= 0.0f ? 0 : static_cast<int>(lo) / 4;
-    const int j1 = hi >= static_cast<float>(W - 1) ? NV - 1 : static_cast<int>(hi) / 4;
-    const f32x4 w = splat(e.w[k]), x = splat(e.x[k]), uc = splat(e.uc[k]);
-    const f32x4 fk = splat(e.f[k]), l2 = splat(e.lever2[k]), one = splat(1.0f);
-    for (int j = j0; j <= j1; ++j) {
-      const f32x4 u = splat(static_cast<float>(4 * j)) + lane - x, du = u - uc;
-      acc[j] += w * positive_part(one - fk * du * du / (u * u + l2));
+    float lo = e.lo[k], hi = e.hi[k];
+    if (hi < 0.0f || lo > kLast) continue;
+    lo = lo > 0.0f ? lo : 0.0f;
+    hi = hi < kLast ? hi : kLast;
+    int c0 = static_cast<int>(lo);
+    if (static_cast<float>(c0) < lo) ++c0;
+    const int c1 = static_cast<int>(hi);
+    const f32x4 w = splat(e.w[k]), uc = splat(e.uc[k]);
+    const f32x4 fk = splat(e.f[k]), l2 = splat(e.lever2[k]);
+    f32x4 u = splat(static_cast<float>(c0) - e.x[k]) + lane;
+    for (int c = c0; c <= c1; c += 4) {
+      const f32x4 du = u - uc;
+      store(acc + c, load(acc + c) + w * positive_part(1.0f - fk * du * du / (u * u + l2)));
+      u += 4.0f;
     }
   }
-  for (int j = 0; j < NV; ++j) store(out.data() + 4 * j, acc[j]);
+  for (int c = 0; c < W; ++c) out[c] = acc[c];
 }
 
 template <int W, int H>
@@ -227,7 +327,7 @@ ColumnEstimate measure_phase(const Frame<W, H>& f, const FrameStats& st, float h
   phase_edges<W, H>(f, horizon_row, e);
   if (e.n < 3 || !(e.total > 0.0f)) return est;
   // Coarse: every column centre (each edge votes into its support only); then 1/8 pixel
-  // within +-1/2 pixel, over the edges whose support reaches it, then a parabola.
+  // within +-1/2 pixel, over the edge groups whose support reaches it, then a parabola.
   std::array<float, W> prof;
   phase_profile<W, H>(e, prof);
   int best = 0;
@@ -236,24 +336,20 @@ ColumnEstimate measure_phase(const Frame<W, H>& f, const FrameStats& st, float h
   constexpr int kFine = 9;
   constexpr int kFineHalf = kFine / 2;  // points either side of the coarse column
   constexpr float kStep = 0.125f;
-  std::array<float, 12> fs{};  // kFine points in three lanes of four (the last three unused)
+  std::array<float, kFine> fs{};
   {
     using namespace simd;
     const float base0 = static_cast<float>(best) - kStep * static_cast<float>(kFineHalf);
-    const f32x4 x0 = splat(base0) + f32x4{0.0f, 1.0f, 2.0f, 3.0f} * kStep;
-    const f32x4 x1 = x0 + 4.0f * kStep, x2 = x1 + 4.0f * kStep;
-    f32x4 a0 = splat(0.0f), a1 = a0, a2 = a0;
+    f32x4 a[kFine];
+    for (int j = 0; j < kFine; ++j) a[j] = splat(0.0f);
     const float lo = static_cast<float>(best) - 0.5f, hi = static_cast<float>(best) + 0.5f;
-    for (int k = 0; k < e.n; ++k) {
-      if (e.hi[k] < lo || e.lo[k] > hi) continue;
-      const f32x4 w = splat(e.w[k]);
-      a0 += w * vote4(e, k, x0);
-      a1 += w * vote4(e, k, x1);
-      a2 += w * vote4(e, k, x2);
+    for (int k = 0; k < e.n; k += 4) {
+      const EdgeGroup g = load_group(e, k);
+      if (g.hi_max < lo || g.lo_min > hi) continue;
+#pragma GCC unroll 9
+      for (int j = 0; j < kFine; ++j) a[j] += weighted_vote(g, splat(base0 + kStep * static_cast<float>(j)));
     }
-    store(fs.data(), a0);
-    store(fs.data() + 4, a1);
-    store(fs.data() + 8, a2);
+    for (int j = 0; j < kFine; ++j) fs[j] = sum(a[j]);
   }
   const float base = static_cast<float>(best);
   int fb = 0;

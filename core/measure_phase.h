@@ -36,7 +36,10 @@ namespace lrnav {
 template <int W, int H>
 struct PhaseEdges {
   static constexpr int kCapacity = (W - 2) * (H - 2);
-  std::array<float, kCapacity> x, lever2, uc, f, w, lo, hi;  // the first n are set
+  static_assert(kCapacity % 4 == 0, "the edge stage works on groups of four");
+  // The first n are set; phase_edges pads them to a multiple of four with edges of no
+  // weight and an empty support (lo > hi).
+  std::array<float, kCapacity> x, lever2, uc, f, w, lo, hi;
   int n = 0;
   float total = 0.0f;
 };
