@@ -4,39 +4,128 @@
 #include <array>
 
 #include "core/frame_sizes.h"
+#include "core/simd4.h"
 
 namespace lrnav {
 
+namespace {
+// Smallest and largest grey level of the first n pixels (n a multiple of 16), sixteen at a
+// time (pminub / pmaxub on SSE2, umin / umax on NEON).
+inline void min_max_u8(const uint8_t* p, int n, int& lo, int& hi) {
+  using simd::u8x16;
+  u8x16 mn, mx;
+  __builtin_memcpy(&mn, p, sizeof mn);
+  mx = mn;
+  for (int i = 16; i < n; i += 16) {
+    u8x16 v;
+    __builtin_memcpy(&v, p + i, sizeof v);
+    mn = v < mn ? v : mn;
+    mx = v > mx ? v : mx;
+  }
+  int a = 255, b = 0;
+  for (int l = 0; l < 16; ++l) {
+    a = mn[l] < a ? mn[l] : a;
+    b = mx[l] > b ? mx[l] : b;
+  }
+  lo = a;
+  hi = b;
+}
+
+// Bit x of mask[y] is set when pixel (x, y) of the first `rows` rows is >= thr (thr <= 255):
+// sixteen compares at a time, the 0/1 bytes of every eight pixels gathered into one byte by
+// a multiplication (the byte sum of (b_i << i) is below 256, so no carries cross bytes).
+template <int W>
+void bright_masks(const uint8_t* px, int rows, int thr, uint64_t* mask) {
+  using simd::u8x16;
+  static_assert(W % 8 == 0 && W <= 64, "a row is at most one 64-bit mask of whole bytes");
+  const u8x16 t = u8x16{} + static_cast<uint8_t>(thr);
+  const u8x16 bit = {1, 2, 4, 8, 16, 32, 64, 128, 1, 2, 4, 8, 16, 32, 64, 128};
+  const int n = rows * W;
+  uint8_t bits[64 * 48 / 2 + 16];
+  for (int i = 0; i < n; i += 16) {
+    u8x16 v;
+    __builtin_memcpy(&v, px + i, sizeof v);
+    const u8x16 b = reinterpret_cast<u8x16>(v >= t) & bit;
+    __builtin_memcpy(bits + i, &b, sizeof b);
+  }
+  for (int y = 0; y < rows; ++y) {
+    uint64_t m = 0;
+    for (int j = 0; j < W / 8; ++j) {
+      uint64_t q;
+      __builtin_memcpy(&q, bits + y * W + 8 * j, sizeof q);
+      m |= ((q * 0x0101010101010101ull) >> 56) << (8 * j);
+    }
+    mask[y] = m;
+  }
+}
+}  // namespace
+
+namespace {
+// Number and sum of the first n pixels below thr (1 <= thr <= 255): sixteen compares at a
+// time; the counts in byte lanes and the sums in uint16 lanes (at most n / 16 values of at
+// most 255 per lane: 1 530 for the 64x48 upper half), totalled at the end.
+struct CountSum {
+  uint32_t n = 0, s = 0;
+};
+inline CountSum count_sum_below(const uint8_t* p, int n, int thr) {
+  using simd::u8x16;
+  using simd::u16x8;
+  const int n16 = n & ~15;
+  const u8x16 t = u8x16{} + static_cast<uint8_t>(thr), z{};
+  u8x16 cnt{};
+  u16x8 s_lo{}, s_hi{};
+  for (int i = 0; i < n16; i += 16) {
+    u8x16 v;
+    __builtin_memcpy(&v, p + i, sizeof v);
+    const u8x16 lt = reinterpret_cast<u8x16>(v < t);
+    cnt -= lt;
+    const u8x16 m = v & lt;
+    s_lo += reinterpret_cast<u16x8>(
+        __builtin_shufflevector(m, z, 0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23));
+    s_hi += reinterpret_cast<u16x8>(
+        __builtin_shufflevector(m, z, 8, 24, 9, 25, 10, 26, 11, 27, 12, 28, 13, 29, 14, 30, 15, 31));
+  }
+  CountSum r;
+  for (int l = 0; l < 16; ++l) r.n += cnt[l];
+  const u16x8 s8 = s_lo + s_hi;  // each lane at most n / 8 * 255 (12 240 at 64x48)
+  for (int l = 0; l < 8; ++l) r.s += s8[l];
+  for (int i = n16; i < n; ++i)
+    if (p[i] < thr) { ++r.n; r.s += p[i]; }
+  return r;
+}
+}  // namespace
+
 template <int W, int H>
 TwoMeans two_means(const Frame<W, H>& f, int rows) {
-  std::array<uint16_t, 256> hist{};
+  // Each iteration needs the count and the sum of the levels below the boundary: counted by
+  // vector compares over the rows (a few iterations; cheaper than a 256-level histogram and
+  // its prefix sums at these frame sizes).
+  static_assert(W * H / 2 / 16 * 255 < 65536, "the uint16 lanes of count_sum_below cannot overflow");
+  const uint8_t* px = f.px.data();
+  const int n_px = rows * W;
   int lo = 255, hi = 0;
-  for (int y = 0; y < rows; ++y) {
-    const uint8_t* r = f.row(y);
-    for (int x = 0; x < W; ++x) {
-      lo = r[x] < lo ? r[x] : lo;
-      hi = r[x] > hi ? r[x] : hi;
-    }
-    for (int x = 0; x < W; ++x) ++hist[r[x]];
+  const int n16 = n_px & ~15;
+  if (n16 > 0) min_max_u8(px, n16, lo, hi);
+  for (int i = n16; i < n_px; ++i) {
+    lo = px[i] < lo ? px[i] : lo;
+    hi = px[i] > hi ? px[i] : hi;
   }
   TwoMeans t;
   t.dark = static_cast<float>(lo);
   t.bright = static_cast<float>(hi);
   if (hi <= lo) { t.threshold = 256; return t; }
-  // Prefix sums of the counts and of the level-weighted counts over [lo, hi]: each
-  // iteration then splits the histogram in O(1) instead of a pass over 256 levels.
-  // cn[t - lo] = number of pixels with level < t, cs likewise sum of levels, t in [lo, hi + 1].
-  std::array<uint32_t, 258> cn{}, cs{};
-  for (int v = lo; v <= hi; ++v) {
-    cn[v - lo + 1] = cn[v - lo] + hist[v];
-    cs[v - lo + 1] = cs[v - lo] + hist[v] * static_cast<uint32_t>(v);
+  const CountSum all = count_sum_below(px, n_px, hi + 1 > 255 ? 255 : hi + 1);
+  const uint32_t n = static_cast<uint32_t>(n_px);
+  uint32_t s = all.s;
+  if (hi == 255) {  // the compare above left out the pixels at 255
+    s += 255u * (n - all.n);
   }
-  const uint32_t n = cn[hi - lo + 1], s = cs[hi - lo + 1];
   for (int it = 0; it < 32; ++it) {
     // Boundary: a level goes to the nearer centre; ties go to the dark cluster.
     const int thr = static_cast<int>((t.dark + t.bright) * 0.5f) + 1;
-    const int k = thr <= lo ? 0 : thr > hi ? hi - lo + 1 : thr - lo;
-    const uint32_t n0 = cn[k], s0 = cs[k], n1 = n - n0, s1 = s - s0;
+    if (thr <= lo || thr > hi) { t.threshold = thr; break; }  // one cluster empty
+    const CountSum below = count_sum_below(px, n_px, thr);
+    const uint32_t n0 = below.n, s0 = below.s, n1 = n - n0, s1 = s - s0;
     if (n0 == 0 || n1 == 0) { t.threshold = thr; break; }
     const float d = static_cast<float>(s0) / static_cast<float>(n0);
     const float b = static_cast<float>(s1) / static_cast<float>(n1);
@@ -74,16 +163,21 @@ ColumnEstimate measure_lights(const Frame<W, H>& f, const FrameStats& st, const 
     }
     return i;
   };
+  // The bright pixels of each row as a bit mask (whole 16-byte groups of the frame: the
+  // rows below the upper half are compared too, and ignored).
+  static_assert((kRows * W + 15) / 16 * 16 <= W * H, "the compares stay inside the frame");
+  std::array<uint64_t, kRows> bright{};
+  if (thr <= 255) bright_masks<W>(f.px.data(), kRows, thr, bright.data());
   int nr = 0, prev0 = 0, prev1 = 0;  // runs of the row above: [prev0, prev1)
   for (int y = 0; y < kRows; ++y) {
-    const uint8_t* r = f.row(y);
+    uint64_t m = bright[y];
     const int cur0 = nr;
-    int x = 0;
-    while (x < W) {
-      if (r[x] < thr) { ++x; continue; }
-      const int x0 = x;
-      while (x < W && r[x] >= thr) ++x;
-      const int x1 = x - 1;
+    while (m != 0) {
+      const int x0 = __builtin_ctzll(m);
+      const uint64_t rest = ~(m >> x0);
+      const int len = rest != 0 ? __builtin_ctzll(rest) : 64 - x0;
+      const int x1 = x0 + len - 1;
+      m = x1 >= 63 ? 0 : m & (~0ull << (x1 + 1));
       ry[nr] = static_cast<int16_t>(y);
       rx0[nr] = static_cast<int16_t>(x0);
       rx1[nr] = static_cast<int16_t>(x1);
