@@ -73,6 +73,7 @@ int entropy_profile(const Frame<W, H>& f, const FrameStats& st, std::array<float
   for (int b = 0; b < B; ++b)
     for (int s = 0; s < n; s += 8) {
       u16x8 acc{};
+#pragma GCC unroll 8
       for (int k = 0; k < kSlice; ++k) {
         u16x8 v;
         __builtin_memcpy(&v, cnt[b].data() + s + k, sizeof v);
