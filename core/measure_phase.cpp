@@ -25,13 +25,11 @@ constexpr float kInvS02 = 1.0f / kS02;
 constexpr float kS0C0 = 0.2036f;  // s0 sqrt(1 - s0^2) = 0.20336, rounded up: the support may only grow
 constexpr float kUnbounded = 1e9f;
 
-// Lane-wise square root, minimum and maximum (GCC's vector extensions have no square root;
-// the four scalar roots are all the edge stage needs, on whole groups of edges).
+// Lane-wise square root (GCC's vector extensions have none; four scalar roots per group of
+// four edges).
 inline simd::f32x4 sqrt4(simd::f32x4 v) {
   return simd::f32x4{std::sqrt(v[0]), std::sqrt(v[1]), std::sqrt(v[2]), std::sqrt(v[3])};
 }
-inline simd::f32x4 min4(simd::f32x4 a, simd::f32x4 b) { return a < b ? a : b; }
-inline simd::f32x4 max4(simd::f32x4 a, simd::f32x4 b) { return a > b ? a : b; }
 
 // Sobel gradients of the interior pixels (zero on the border rows and columns), from the
 // column sums s = a + 2b + c and differences d = c - a of each row's three rows, in int16
@@ -249,42 +247,12 @@ float phase_score(const PhaseEdges<W, H>& e, float horizon_row, float xv) {
 }
 
 namespace {
-// Four edges in float lanes. The last group of a list that is not a multiple of four is
-// filled with edges of no weight and an empty support.
-struct EdgeGroup {
-  simd::f32x4 x, uc, f, lever2, w, lo, hi;
-  float lo_min, hi_max;  // the union of the four supports
-};
-
+// The vote of edge k at four columns xv (lanes), zero outside its support.
 template <int W, int H>
-inline EdgeGroup load_group(const PhaseEdges<W, H>& e, int k) {
+inline simd::f32x4 vote4(const PhaseEdges<W, H>& e, int k, simd::f32x4 xv) {
   using namespace simd;
-  EdgeGroup g;
-  if (k + 4 <= e.n) {
-    g.x = load(&e.x[k]); g.uc = load(&e.uc[k]); g.f = load(&e.f[k]); g.lever2 = load(&e.lever2[k]);
-    g.w = load(&e.w[k]); g.lo = load(&e.lo[k]); g.hi = load(&e.hi[k]);
-  } else {
-    g.x = g.uc = g.f = g.w = splat(0.0f);
-    g.lever2 = splat(1.0f);
-    g.lo = splat(kUnbounded);
-    g.hi = splat(-kUnbounded);
-    for (int l = 0; k + l < e.n; ++l) {
-      g.x[l] = e.x[k + l]; g.uc[l] = e.uc[k + l]; g.f[l] = e.f[k + l]; g.lever2[l] = e.lever2[k + l];
-      g.w[l] = e.w[k + l]; g.lo[l] = e.lo[k + l]; g.hi[l] = e.hi[k + l];
-    }
-  }
-  const f32x4 lo2 = min4(g.lo, __builtin_shufflevector(g.lo, g.lo, 2, 3, 0, 1));
-  const f32x4 hi2 = max4(g.hi, __builtin_shufflevector(g.hi, g.hi, 2, 3, 0, 1));
-  g.lo_min = lo2[0] < lo2[1] ? lo2[0] : lo2[1];
-  g.hi_max = hi2[0] > hi2[1] ? hi2[0] : hi2[1];
-  return g;
-}
-
-// w k(xv) of the four edges at one candidate column xv, zero outside each support.
-inline simd::f32x4 weighted_vote(const EdgeGroup& g, simd::f32x4 xv) {
-  using namespace simd;
-  const f32x4 u = xv - g.x, du = u - g.uc;
-  return g.w * positive_part(splat(1.0f) - g.f * du * du / (u * u + g.lever2));
+  const f32x4 u = xv - splat(e.x[k]), du = u - splat(e.uc[k]);
+  return positive_part(splat(1.0f) - splat(e.f[k]) * du * du / (u * u + splat(e.lever2[k])));
 }
 }  // namespace
 
@@ -327,7 +295,7 @@ ColumnEstimate measure_phase(const Frame<W, H>& f, const FrameStats& st, float h
   phase_edges<W, H>(f, horizon_row, e);
   if (e.n < 3 || !(e.total > 0.0f)) return est;
   // Coarse: every column centre (each edge votes into its support only); then 1/8 pixel
-  // within +-1/2 pixel, over the edge groups whose support reaches it, then a parabola.
+  // within +-1/2 pixel, over the edges whose support reaches it, then a parabola.
   std::array<float, W> prof;
   phase_profile<W, H>(e, prof);
   int best = 0;
@@ -336,20 +304,24 @@ ColumnEstimate measure_phase(const Frame<W, H>& f, const FrameStats& st, float h
   constexpr int kFine = 9;
   constexpr int kFineHalf = kFine / 2;  // points either side of the coarse column
   constexpr float kStep = 0.125f;
-  std::array<float, kFine> fs{};
+  std::array<float, 12> fs{};  // kFine points in three lanes of four (the last three unused)
   {
     using namespace simd;
     const float base0 = static_cast<float>(best) - kStep * static_cast<float>(kFineHalf);
-    f32x4 a[kFine];
-    for (int j = 0; j < kFine; ++j) a[j] = splat(0.0f);
+    const f32x4 x0 = splat(base0) + f32x4{0.0f, 1.0f, 2.0f, 3.0f} * kStep;
+    const f32x4 x1 = x0 + 4.0f * kStep, x2 = x1 + 4.0f * kStep;
+    f32x4 a0 = splat(0.0f), a1 = a0, a2 = a0;
     const float lo = static_cast<float>(best) - 0.5f, hi = static_cast<float>(best) + 0.5f;
-    for (int k = 0; k < e.n; k += 4) {
-      const EdgeGroup g = load_group(e, k);
-      if (g.hi_max < lo || g.lo_min > hi) continue;
-#pragma GCC unroll 9
-      for (int j = 0; j < kFine; ++j) a[j] += weighted_vote(g, splat(base0 + kStep * static_cast<float>(j)));
+    for (int k = 0; k < e.n; ++k) {
+      if (e.hi[k] < lo || e.lo[k] > hi) continue;
+      const f32x4 w = splat(e.w[k]);
+      a0 += w * vote4(e, k, x0);
+      a1 += w * vote4(e, k, x1);
+      a2 += w * vote4(e, k, x2);
     }
-    for (int j = 0; j < kFine; ++j) fs[j] = sum(a[j]);
+    store(fs.data(), a0);
+    store(fs.data() + 4, a1);
+    store(fs.data() + 8, a2);
   }
   const float base = static_cast<float>(best);
   int fb = 0;
