@@ -31,6 +31,7 @@ inline simd::f32x4 sqrt4(simd::f32x4 v) {
   return simd::f32x4{std::sqrt(v[0]), std::sqrt(v[1]), std::sqrt(v[2]), std::sqrt(v[3])};
 }
 
+
 // Sobel gradients of the interior pixels (zero on the border rows and columns), from the
 // column sums s = a + 2b + c and differences d = c - a of each row's three rows, in int16
 // lanes of eight (|s| <= 1020, |g| <= 1020), converted to float for the products (exact).
@@ -166,7 +167,8 @@ void phase_edges(const Frame<W, H>& f, float horizon_row, PhaseEdges<W, H>& e) {
       const f32x4 d2 = dd * dd;
       const i32x4 steep = (dd > zero) & (d2 > cmax2 * r2);  // within 15 deg of vertical
       const i32x4 flat = (dd < zero) & (d2 > cmin2 * r2);   // within 10 deg of horizontal
-      const i32x4 keep = strong & (tr > zero) & (r2 > zero) & ~steep & ~flat;
+      // (tr > 0 follows from strong: tr includes the pixel's own |g|^2 >= 30^2.)
+      const i32x4 keep = strong & (r2 > zero) & ~steep & ~flat;
       if (!any(keep)) continue;
       // Kept pixels are appended with their raw quantities (the lists double as scratch:
       // x, lever, Jxx - Jyy, Jxy, |g|^2, r^2, trace); the per-edge stage below turns them
@@ -216,14 +218,31 @@ void phase_edges(const Frame<W, H>& f, float horizon_row, PhaseEdges<W, H>& e) {
     store(&e.uc[k], uc);
     store(&e.f[k], ey2 * kInvS02);
     store(&e.w[k], w);
-    store(&e.lo[k], reinterpret_cast<f32x4>((lo & bounded) | (unbounded_lo & ~bounded)));
-    store(&e.hi[k], reinterpret_cast<f32x4>((hi & bounded) | (unbounded_hi & ~bounded)));
+    const f32x4 lo_f = reinterpret_cast<f32x4>((lo & bounded) | (unbounded_lo & ~bounded));
+    const f32x4 hi_f = reinterpret_cast<f32x4>((hi & bounded) | (unbounded_hi & ~bounded));
+    store(&e.lo[k], lo_f);
+    store(&e.hi[k], hi_f);
+    // The whole columns of the support inside the frame: c0 = ceil(max(lo, 0)) (at most W),
+    // c1 = floor(min(hi, W - 1)), -1 when hi < 0; c1 < c0 when the support misses the frame.
+    f32x4 lc = lo_f > splat(0.0f) ? lo_f : splat(0.0f);
+    lc = lc < splat(static_cast<float>(W)) ? lc : splat(static_cast<float>(W));
+    const i32x4 t0 = __builtin_convertvector(lc, i32x4);
+    const i32x4 c0 = t0 - (__builtin_convertvector(t0, f32x4) < lc);
+    const f32x4 hc = hi_f < splat(static_cast<float>(W - 1)) ? hi_f : splat(static_cast<float>(W - 1));
+    const i32x4 neg = hc < splat(0.0f);
+    const i32x4 c1 = (__builtin_convertvector(hc, i32x4) & ~neg) | neg;  // neg lanes are -1
+    using i16x4 = int16_t __attribute__((vector_size(8)));
+    const i16x4 c0s = __builtin_convertvector(c0, i16x4), c1s = __builtin_convertvector(c1, i16x4);
+    __builtin_memcpy(&e.c0[k], &c0s, sizeof c0s);
+    __builtin_memcpy(&e.c1[k], &c1s, sizeof c1s);
   }
   for (int k = 0; k < e.n; ++k) e.total += e.w[k];  // in list order, as before
   for (int k = e.n; k < n4; ++k) {  // the pad: no weight, empty support
     e.w[k] = 0.0f;
     e.lo[k] = kUnbounded;
     e.hi[k] = -kUnbounded;
+    e.c0[k] = 0;
+    e.c1[k] = -1;
   }
 }
 
@@ -260,20 +279,14 @@ template <int W, int H>
 void phase_profile(const PhaseEdges<W, H>& e, std::array<float, W>& out) {
   using namespace simd;
   // Lanes are four consecutive columns starting at the first whole column of the edge's
-  // support (most supports are 8-16 columns wide; grouping edges instead would visit the
-  // union of four supports). The last window may run past the support (votes of zero) and
-  // past the frame (into the pad).
+  // support, [c0, c1] (most supports are 8-16 columns wide; grouping edges instead would
+  // visit the union of four supports). The last window may run past the support (votes of
+  // zero) and past the frame (into the pad).
   float acc[W + 4] = {};
   const f32x4 lane = {0.0f, 1.0f, 2.0f, 3.0f};
-  constexpr float kLast = static_cast<float>(W - 1);
   for (int k = 0; k < e.n; ++k) {
-    float lo = e.lo[k], hi = e.hi[k];
-    if (hi < 0.0f || lo > kLast) continue;
-    lo = lo > 0.0f ? lo : 0.0f;
-    hi = hi < kLast ? hi : kLast;
-    int c0 = static_cast<int>(lo);
-    if (static_cast<float>(c0) < lo) ++c0;
-    const int c1 = static_cast<int>(hi);
+    const int c0 = e.c0[k], c1 = e.c1[k];
+    if (c1 < c0) continue;
     const f32x4 w = splat(e.w[k]), uc = splat(e.uc[k]);
     const f32x4 fk = splat(e.f[k]), l2 = splat(e.lever2[k]);
     f32x4 u = splat(static_cast<float>(c0) - e.x[k]) + lane;
@@ -290,7 +303,7 @@ template <int W, int H>
 ColumnEstimate measure_phase(const Frame<W, H>& f, const FrameStats& st, float horizon_row) {
   ColumnEstimate est;
   if (!informative(st)) return est;
-  static_assert(sizeof(PhaseEdges<W, H>) < 7 * 4 * 64 * 48 + 64, "edge list stays on the stack");
+  static_assert(sizeof(PhaseEdges<W, H>) < (7 * 4 + 2 * 2) * 64 * 48 + 64, "edge list stays on the stack");
   PhaseEdges<W, H> e;
   phase_edges<W, H>(f, horizon_row, e);
   if (e.n < 3 || !(e.total > 0.0f)) return est;
@@ -304,24 +317,26 @@ ColumnEstimate measure_phase(const Frame<W, H>& f, const FrameStats& st, float h
   constexpr int kFine = 9;
   constexpr int kFineHalf = kFine / 2;  // points either side of the coarse column
   constexpr float kStep = 0.125f;
-  std::array<float, 12> fs{};  // kFine points in three lanes of four (the last three unused)
+  // The middle point is the coarse column itself: prof[best] is that sum already (the same
+  // votes of the same edges in the same order; the other edges add exact zeros).
+  std::array<float, kFine> fs{};
   {
     using namespace simd;
-    const float base0 = static_cast<float>(best) - kStep * static_cast<float>(kFineHalf);
-    const f32x4 x0 = splat(base0) + f32x4{0.0f, 1.0f, 2.0f, 3.0f} * kStep;
-    const f32x4 x1 = x0 + 4.0f * kStep, x2 = x1 + 4.0f * kStep;
-    f32x4 a0 = splat(0.0f), a1 = a0, a2 = a0;
+    const f32x4 q = f32x4{1.0f, 2.0f, 3.0f, 4.0f} * kStep;
+    const f32x4 xl = splat(static_cast<float>(best)) - q, xr = splat(static_cast<float>(best)) + q;
+    f32x4 al = splat(0.0f), ar = al;
     const float lo = static_cast<float>(best) - 0.5f, hi = static_cast<float>(best) + 0.5f;
     for (int k = 0; k < e.n; ++k) {
       if (e.hi[k] < lo || e.lo[k] > hi) continue;
       const f32x4 w = splat(e.w[k]);
-      a0 += w * vote4(e, k, x0);
-      a1 += w * vote4(e, k, x1);
-      a2 += w * vote4(e, k, x2);
+      al += w * vote4(e, k, xl);
+      ar += w * vote4(e, k, xr);
     }
-    store(fs.data(), a0);
-    store(fs.data() + 4, a1);
-    store(fs.data() + 8, a2);
+    for (int j = 0; j < kFineHalf; ++j) {
+      fs[kFineHalf - 1 - j] = al[j];
+      fs[kFineHalf + 1 + j] = ar[j];
+    }
+    fs[kFineHalf] = prof[best];
   }
   const float base = static_cast<float>(best);
   int fb = 0;
