@@ -38,11 +38,11 @@ template <int W, int H>
 struct PhaseEdges {
   static constexpr int kCapacity = (W - 2) * (H - 2);
   static_assert(kCapacity % 4 == 0, "the edge stage works on groups of four");
-  // The first n are set; phase_edges pads them to a multiple of four with edges of no
-  // weight and an empty support (lo > hi), and may write up to four entries past n.
-  std::array<float, kCapacity + 4> x, lever2, uc, f, w, lo, hi;
+  // The first n are set (n <= kCapacity: border pixels have no gradient); phase_edges pads
+  // them to a multiple of four with edges of no weight and an empty support (lo > hi).
+  std::array<float, kCapacity> x, lever2, uc, f, w, lo, hi;
   // The whole columns of the support inside the frame (c1 < c0: none), for phase_profile.
-  std::array<int16_t, kCapacity + 4> c0, c1;
+  std::array<int16_t, kCapacity> c0, c1;
   int n = 0;
   float total = 0.0f;
 };
