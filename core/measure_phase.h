@@ -20,6 +20,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 
 #include "core/column_estimate.h"
 #include "core/frame.h"
@@ -36,7 +37,12 @@ namespace lrnav {
 template <int W, int H>
 struct PhaseEdges {
   static constexpr int kCapacity = (W - 2) * (H - 2);
-  std::array<float, kCapacity> x, lever2, uc, f, w, lo, hi;  // the first n are set
+  static_assert(kCapacity % 4 == 0, "the edge stage works on groups of four");
+  // The first n are set (n <= kCapacity: border pixels have no gradient); phase_edges pads
+  // them to a multiple of four with edges of no weight and an empty support (lo > hi).
+  std::array<float, kCapacity> x, lever2, uc, f, w, lo, hi;
+  // The whole columns of the support inside the frame (c1 < c0: none), for phase_profile.
+  std::array<int16_t, kCapacity> c0, c1;
   int n = 0;
   float total = 0.0f;
 };
