@@ -3,6 +3,7 @@
 
 #include "core/frame_sizes.h"
 #include "core/histogram.h"
+#include "core/joint_histogram.h"
 #include "core/quantise.h"
 
 namespace lrnav {
@@ -11,48 +12,75 @@ template <int W, int H>
 int symmetry_profile(const Frame<W, H>& f, const FrameStats& st, std::array<float, 2 * W>& out) {
   constexpr int K = symmetry_half_width(W);
   constexpr int B = kSymmetryBins;
-  static_assert(B == 8, "the joint histogram's rows are eight uint16 lanes");
-  constexpr uint32_t kPairs = static_cast<uint32_t>(K * H);
+  static_assert(B == 8, "Joint8x8: 8 x 8 cells");
+  constexpr int kPairs = K * H;
+  using Joint = Joint8x8<joint_count_t<kPairs>>;
   static_assert(kPairs <= kNLog2NMax, "counts index the n log2 n table directly");
-  // Quantised once, twice: q for the right pixel of a pair, q * 8 for the left one, so a
-  // pair's joint cell is one OR.
-  std::array<uint8_t, W * H> qr, ql;
-  quantise_frame<B>(f, st, qr.data());
-  for (int i = 0; i < W * H; ++i) ql[i] = static_cast<uint8_t>(qr[i] << 3);
-  using u16x8 = uint16_t __attribute__((vector_size(16)));
+  // Axis j = l + r for the pair (l, r): even j = 2a (whole pixel), odd j (half pixel). Scored
+  // axes of one parity, t = 0, 1, ...: whole a = K + t (t < W - 2K), half l0 = K - 1 + t
+  // (t <= W - 2K). Pair k of axis t: left column K - 1 - k + t, right K + 1 + k + t (whole)
+  // or K + k + t (half): for a fixed (k, row) both columns advance with t, so the cells of
+  // one pair for sixteen axes are one vector OR of two shifted row loads.
+  constexpr int kAxes = W - 2 * K + 1;  // of the half-pixel parity; one fewer whole-pixel
+  constexpr int kVec = (kAxes + 15) / 16;
+  constexpr int kLanes = 16 * kVec;
+  static_assert(kAxes >= 1, "frame too narrow for K pairs");
+  using u8x16 = uint8_t __attribute__((vector_size(16)));
+  // Quantised frame q (the right pixel of a pair) and q * 8 (the left one), padded so the
+  // last rows' vector loads stay inside.
+  constexpr int kPadded = W * H + kLanes + 2 * K;
+  alignas(16) std::array<uint8_t, kPadded> qr, ql;
+  {
+    const VecQuantiser<B> vq(st);
+    for (int i = 0; i < W * H; i += 16) {
+      u8x16 v;
+      __builtin_memcpy(&v, f.px.data() + i, sizeof v);
+      const u8x16 r = vq(v), l = r << 3;
+      __builtin_memcpy(qr.data() + i, &r, sizeof r);
+      __builtin_memcpy(ql.data() + i, &l, sizeof l);
+    }
+    for (int i = W * H; i < kPadded; ++i) qr[static_cast<size_t>(i)] = ql[static_cast<size_t>(i)] = 0;
+  }
+  // cell[k * H + y][t]: the joint cell (left level * 8 + right level) of pair k in row y.
+  alignas(16) std::array<std::array<uint8_t, kLanes>, kPairs> cell;
   const int n = 2 * W - 1;
-  for (int j = 0; j < n; ++j) {
-    // Axis a = j / 2. Left pixel of pair k: floor((j - 1) / 2) - k, right: ceil((j + 1) / 2) + k.
-    const int l0 = (j % 2 == 0) ? j / 2 - 1 : (j - 1) / 2;
-    const int r0 = (j % 2 == 0) ? j / 2 + 1 : (j + 1) / 2;
-    if (l0 - (K - 1) < 0 || r0 + (K - 1) >= W) { out[j] = -1.0f; continue; }
-    std::array<uint16_t, B * B> joint{};
+  // Axes too close to the border for K pairs: whole a < K or a > W - 1 - K, half
+  // l0 < K - 1 or l0 > W - 1 - K.
+  for (int j = 0; j < 2 * K - 1; ++j) out[j] = -1.0f;
+  for (int j = 2 * (W - K); j < n; ++j) out[j] = -1.0f;
+  const float log2n = log2_count(static_cast<uint32_t>(kPairs)), np = static_cast<float>(kPairs);
+  for (int parity = 0; parity < 2; ++parity) {
+    const int axes = parity == 0 ? kAxes - 1 : kAxes;
+    for (int k = 0; k < K; ++k) {
+      const int lb = K - 1 - k, rb = parity == 0 ? K + 1 + k : K + k;
+#pragma GCC unroll 8
+      for (int y = 0; y < H; ++y) {
+        const uint8_t* rowl = ql.data() + y * W;
+        const uint8_t* rowr = qr.data() + y * W;
 #pragma GCC unroll 4
-    for (int y = 0; y < H; ++y) {
-      const uint8_t* a = ql.data() + y * W + l0;
-      const uint8_t* b = qr.data() + y * W + r0;
-#pragma GCC unroll 8
-      for (int k = 0; k < K; ++k) ++joint[a[-k] | b[k]];
+        for (int v = 0; v < kVec; ++v) {
+          u8x16 l, r;
+          __builtin_memcpy(&l, rowl + lb + 16 * v, sizeof l);
+          __builtin_memcpy(&r, rowr + rb + 16 * v, sizeof r);
+          const u8x16 c = l | r;
+          __builtin_memcpy(cell[static_cast<size_t>(k * H + y)].data() + 16 * v, &c, sizeof c);
+        }
+      }
     }
-    // Marginals from the joint: R = the sum of its rows (eight lanes), L = each row's sum.
-    u16x8 rows[B];
-    __builtin_memcpy(rows, joint.data(), sizeof rows);
-    u16x8 hr = rows[0];
-    for (int d = 1; d < B; ++d) hr += rows[d];
-    float sl = 0.0f, sr = 0.0f;
-#pragma GCC unroll 8
-    for (int d = 0; d < B; ++d) {
-      const u16x8 r = rows[d];
-      sl += kNLog2N[static_cast<uint32_t>(r[0] + r[1] + r[2] + r[3] + r[4] + r[5] + r[6] + r[7])];
-      sr += kNLog2N[hr[d]];
+    for (int t = 0; t < axes; ++t) {
+      Joint joint{};
+      const uint8_t* c = cell[0].data() + t;
+#pragma GCC unroll 48
+      for (int i = 0; i < kPairs; ++i) ++joint.c[c[i * kLanes]];
+      const float sl = joint_rows_nlog2n(joint), sr = joint_cols_nlog2n(joint);
+      const float sj = joint_sum_nlog2n(joint);
+      // H(L) + H(R) - H(L, R) with H = log2 N - (1 / N) sum n log2 n; each entropy clamped at
+      // zero as entropy_bits does.
+      const float hl = log2n - sl / np, hrr = log2n - sr / np, hj = log2n - sj / np;
+      const float mi = (hl > 0.0f ? hl : 0.0f) + (hrr > 0.0f ? hrr : 0.0f) - (hj > 0.0f ? hj : 0.0f);
+      const int j = parity == 0 ? 2 * (K + t) : 2 * (K - 1 + t) + 1;
+      out[j] = mi > 0.0f ? mi : 0.0f;
     }
-    const float sj = sum_nlog2n_64(joint.data());  // counts <= kPairs: no clamp needed
-    // H(L) + H(R) - H(L, R) with H = log2 N - (1 / N) sum n log2 n; each entropy clamped at
-    // zero as entropy_bits does.
-    const float log2n = log2_count(kPairs), np = static_cast<float>(kPairs);
-    const float hl = log2n - sl / np, hrr = log2n - sr / np, hj = log2n - sj / np;
-    const float mi = (hl > 0.0f ? hl : 0.0f) + (hrr > 0.0f ? hrr : 0.0f) - (hj > 0.0f ? hj : 0.0f);
-    out[j] = mi > 0.0f ? mi : 0.0f;
   }
   return n;
 }

@@ -5,6 +5,7 @@
 
 #include "core/frame_sizes.h"
 #include "core/histogram.h"
+#include "core/joint_histogram.h"
 #include "core/quantise.h"
 
 namespace lrnav {
@@ -13,51 +14,87 @@ template <int W, int H>
 int vp_profile(const Frame<W, H>& f, const FrameStats& st, float horizon_row,
                std::array<float, W / 2 + 1>& out) {
   constexpr int DW = W / 2, DH = H / 2, B = kVpBins;
-  static_assert(B == 8, "the joint histogram's rows are eight uint16 lanes");
-  constexpr uint32_t kN = static_cast<uint32_t>(DW * DH);
+  static_assert(B == 8, "Joint8x8: 8 x 8 cells");
+  constexpr int kN = DW * DH;
   static_assert(kN <= kNLog2NMax, "counts index the n log2 n table directly");
-  const Quantiser<B> q(st);
-  std::array<uint8_t, W * H> qi;
+  using Joint = Joint8x8<joint_count_t<kN>>;
+  static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "pixel pairs as uint16 lanes");
+  using u8x16 = uint8_t __attribute__((vector_size(16)));
+  // Rows of D in whole vectors of sixteen (DW = 16 at 32x24; 4 and 8 at the small sizes).
+  constexpr int kRowVec = (DW + 15) / 16;
+  constexpr int kRowLanes = 16 * kRowVec;
+  const VecQuantiser<B> vq(st);
+  alignas(16) std::array<uint8_t, W * H + kRowLanes> qi;
   quantise_frame<B>(f, st, qi.data());
-  // D's levels pre-multiplied by 8: a sample's joint cell is qd8 | qi.
-  std::array<uint8_t, DW * DH> qd8;
-  std::array<uint16_t, B> hd{};
-  for (int v = 0; v < DH; ++v) {
-    const uint8_t* r0 = f.row(2 * v);
-    const uint8_t* r1 = f.row(2 * v + 1);
-    for (int u = 0; u < DW; ++u) {
-      const int s = r0[2 * u] + r0[2 * u + 1] + r1[2 * u] + r1[2 * u + 1];
-      const uint8_t m = q(static_cast<uint8_t>((s + 2) / 4));
-      qd8[v * DW + u] = static_cast<uint8_t>(m << 3);
-      ++hd[m];
+  for (int i = W * H; i < static_cast<int>(qi.size()); ++i) qi[static_cast<size_t>(i)] = 0;
+  // D's levels pre-multiplied by 8, one padded row of kRowLanes per row of D: a sample's
+  // joint cell is qd8 | qi, sixteen samples at a time. D = (a + b + c + d + 2) / 4 of each
+  // 2x2 block, quantised like the frame (its values lie in the frame's [min, max]).
+  alignas(16) std::array<uint8_t, kRowLanes * DH> qd8{};
+  if constexpr (DW % 16 == 0) {
+    using u16x8 = uint16_t __attribute__((vector_size(16)));
+    for (int v = 0; v < DH; ++v) {
+      for (int u = 0; u < DW; u += 16) {
+        // Thirty-two pixels of each row: the byte pairs (2u', 2u' + 1) are the uint16 lanes.
+        u16x8 a[2], b[2];
+        __builtin_memcpy(a, f.row(2 * v) + 2 * u, sizeof a);
+        __builtin_memcpy(b, f.row(2 * v + 1) + 2 * u, sizeof b);
+        u16x8 m[2];
+        for (int h = 0; h < 2; ++h)
+          m[h] = ((a[h] & 0xff) + (a[h] >> 8) + (b[h] & 0xff) + (b[h] >> 8) + 2) >> 2;
+        const u8x16 d = __builtin_shufflevector(reinterpret_cast<u8x16>(m[0]), reinterpret_cast<u8x16>(m[1]),
+                                                0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
+        const u8x16 qd = vq(d) << 3;
+        __builtin_memcpy(qd8.data() + v * kRowLanes + u, &qd, sizeof qd);
+      }
+    }
+  } else {
+    const Quantiser<B> q(st);
+    for (int v = 0; v < DH; ++v) {
+      const uint8_t* r0 = f.row(2 * v);
+      const uint8_t* r1 = f.row(2 * v + 1);
+      for (int u = 0; u < DW; ++u) {
+        const int s = r0[2 * u] + r0[2 * u + 1] + r1[2 * u] + r1[2 * u + 1];
+        qd8[static_cast<size_t>(v * kRowLanes + u)] = static_cast<uint8_t>(q(static_cast<uint8_t>((s + 2) / 4)) << 3);
+      }
     }
   }
-  const float h_d = entropy_bits(hd, kN);
   // Row offset predicted by the horizon: p_y = 2 oy - 1/2.
   int oy_mid = static_cast<int>(std::lround((horizon_row + 0.5f) * 0.5f));
   int oy0 = oy_mid - kVpRowSlack, oy1 = oy_mid + kVpRowSlack;
   if (oy0 < 0) oy0 = 0;
   if (oy1 > H - DH) oy1 = H - DH;
   if (oy0 > oy1) oy0 = oy1;
-  using u16x8 = uint16_t __attribute__((vector_size(16)));
-  const float log2n = log2_count(kN), nf = static_cast<float>(kN);
+  const float log2n = log2_count(static_cast<uint32_t>(kN)), nf = static_cast<float>(kN);
+  // H(D): every offset pairs all of D's pixels, so the joint's row marginal is D's histogram
+  // (entropy_bits of it, from the first offset scored).
+  float h_d = -1.0f;
   auto mi_at = [&](int ox, int oy) {
-    std::array<uint16_t, B * B> joint{};
+    alignas(16) std::array<uint8_t, kRowLanes * DH> cell;
     for (int v = 0; v < DH; ++v) {
       const uint8_t* ir = qi.data() + (oy + v) * W + ox;
-      const uint8_t* dr = qd8.data() + v * DW;
-#pragma GCC unroll 16
-      for (int u = 0; u < DW; ++u) ++joint[dr[u] | ir[u]];
+#pragma GCC unroll 4
+      for (int k = 0; k < kRowVec; ++k) {
+        u8x16 a, b;
+        __builtin_memcpy(&a, qd8.data() + v * kRowLanes + 16 * k, sizeof a);
+        __builtin_memcpy(&b, ir + 16 * k, sizeof b);
+        const u8x16 c = a | b;
+        __builtin_memcpy(cell.data() + v * kRowLanes + 16 * k, &c, sizeof c);
+      }
     }
-    // The window's histogram is the sum of the joint's rows (eight lanes).
-    u16x8 rows[B];
-    __builtin_memcpy(rows, joint.data(), sizeof rows);
-    u16x8 hw = rows[0];
-    for (int d = 1; d < B; ++d) hw += rows[d];
-    float sw = 0.0f;
-#pragma GCC unroll 8
-    for (int i = 0; i < B; ++i) sw += kNLog2N[hw[i]];
-    const float sj = sum_nlog2n_64(joint.data());
+    Joint joint{};
+#pragma GCC unroll 16
+    for (int v = 0; v < DH; ++v) {
+      const uint8_t* c = cell.data() + v * kRowLanes;
+#pragma GCC unroll 16
+      for (int u = 0; u < DW; ++u) ++joint.c[c[u]];
+    }
+    if (h_d < 0.0f) {
+      const float hd = log2n - joint_rows_nlog2n(joint) / nf;
+      h_d = hd > 0.0f ? hd : 0.0f;
+    }
+    const float sw = joint_cols_nlog2n(joint);
+    const float sj = joint_sum_nlog2n(joint);
     // entropy_bits of each table (clamped at zero), as before.
     const float h_w = log2n - sw / nf, h_j = log2n - sj / nf;
     return h_d + (h_w > 0.0f ? h_w : 0.0f) - (h_j > 0.0f ? h_j : 0.0f);
