@@ -49,6 +49,10 @@ int symmetry_profile(const Frame<W, H>& f, const FrameStats& st, std::array<floa
   for (int j = 0; j < 2 * K - 1; ++j) out[j] = -1.0f;
   for (int j = 2 * (W - K); j < n; ++j) out[j] = -1.0f;
   const float log2n = log2_count(static_cast<uint32_t>(kPairs)), np = static_cast<float>(kPairs);
+  // n log2 n sum of the histogram of the window of K columns starting at column c (< 0: not
+  // yet known).
+  std::array<float, W - K + 1> wsum;
+  for (float& w : wsum) w = -1.0f;
   for (int parity = 0; parity < 2; ++parity) {
     const int axes = parity == 0 ? kAxes - 1 : kAxes;
     for (int k = 0; k < K; ++k) {
@@ -72,7 +76,14 @@ int symmetry_profile(const Frame<W, H>& f, const FrameStats& st, std::array<floa
       const uint8_t* c = cell[0].data() + t;
 #pragma GCC unroll 48
       for (int i = 0; i < kPairs; ++i) ++joint.c[c[i * kLanes]];
-      const float sl = joint_rows_nlog2n(joint), sr = joint_cols_nlog2n(joint);
+      // The marginals are the histograms of the K-column windows left and right of the axis;
+      // a window is the left one of two axes and the right one of two others, so its
+      // n log2 n sum is taken once (from whichever joint meets it first: the same counts,
+      // summed in the same order).
+      const int ls = t, rs = parity == 0 ? K + 1 + t : K + t;
+      if (wsum[ls] < 0.0f) wsum[ls] = joint_rows_nlog2n(joint);
+      if (wsum[rs] < 0.0f) wsum[rs] = joint_cols_nlog2n(joint);
+      const float sl = wsum[ls], sr = wsum[rs];
       const float sj = joint_sum_nlog2n(joint);
       // H(L) + H(R) - H(L, R) with H = log2 N - (1 / N) sum n log2 n; each entropy clamped at
       // zero as entropy_bits does.
