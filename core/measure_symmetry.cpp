@@ -9,7 +9,7 @@
 namespace lrnav {
 
 template <int W, int H>
-int symmetry_profile(const Frame<W, H>& f, const FrameStats& st, std::array<float, 2 * W>& out) {
+int symmetry_profile(const QuantisedFrame<W, H>& qf, std::array<float, 2 * W>& out) {
   constexpr int K = symmetry_half_width(W);
   constexpr int B = kSymmetryBins;
   static_assert(B == 8, "Joint8x8: 8 x 8 cells");
@@ -26,20 +26,16 @@ int symmetry_profile(const Frame<W, H>& f, const FrameStats& st, std::array<floa
   constexpr int kLanes = 16 * kVec;
   static_assert(kAxes >= 1, "frame too narrow for K pairs");
   using u8x16 = uint8_t __attribute__((vector_size(16)));
-  // Quantised frame q (the right pixel of a pair) and q * 8 (the left one), padded so the
-  // last rows' vector loads stay inside.
-  constexpr int kPadded = W * H + kLanes + 2 * K;
-  alignas(16) std::array<uint8_t, kPadded> qr, ql;
-  {
-    const VecQuantiser<B> vq(st);
-    for (int i = 0; i < W * H; i += 16) {
-      u8x16 v;
-      __builtin_memcpy(&v, f.px.data() + i, sizeof v);
-      const u8x16 r = vq(v), l = r << 3;
-      __builtin_memcpy(qr.data() + i, &r, sizeof r);
-      __builtin_memcpy(ql.data() + i, &l, sizeof l);
-    }
-    for (int i = W * H; i < kPadded; ++i) qr[static_cast<size_t>(i)] = ql[static_cast<size_t>(i)] = 0;
+  // The quantised frame q (the right pixel of a pair) and q * 8 (the left one); the 16-byte
+  // loads of the last rows reach kLanes + 2K bytes past the frame, into the padding.
+  static_assert(kLanes + 2 * K <= QuantisedFrame<W, H>::kPad, "loads stay inside the padding");
+  const uint8_t* qr = qf.q.data();
+  alignas(16) std::array<uint8_t, W * H + QuantisedFrame<W, H>::kPad> ql;
+  for (int i = 0; i < static_cast<int>(ql.size()); i += 16) {
+    u8x16 v;
+    __builtin_memcpy(&v, qr + i, sizeof v);
+    v <<= 3;
+    __builtin_memcpy(ql.data() + i, &v, sizeof v);
   }
   // cell[k * H + y][t]: the joint cell (left level * 8 + right level) of pair k in row y.
   alignas(16) std::array<std::array<uint8_t, kLanes>, kPairs> cell;
@@ -60,7 +56,7 @@ int symmetry_profile(const Frame<W, H>& f, const FrameStats& st, std::array<floa
 #pragma GCC unroll 8
       for (int y = 0; y < H; ++y) {
         const uint8_t* rowl = ql.data() + y * W;
-        const uint8_t* rowr = qr.data() + y * W;
+        const uint8_t* rowr = qr + y * W;
 #pragma GCC unroll 4
         for (int v = 0; v < kVec; ++v) {
           u8x16 l, r;
@@ -97,11 +93,11 @@ int symmetry_profile(const Frame<W, H>& f, const FrameStats& st, std::array<floa
 }
 
 template <int W, int H>
-ColumnEstimate measure_symmetry(const Frame<W, H>& f, const FrameStats& st) {
+ColumnEstimate measure_symmetry(const QuantisedFrame<W, H>& qf, const FrameStats& st) {
   ColumnEstimate e;
   if (!informative(st)) return e;
   std::array<float, 2 * W> prof{};
-  const int n = symmetry_profile<W, H>(f, st, prof);
+  const int n = symmetry_profile<W, H>(qf, prof);
   int best = -1;
   float lo = 1e9f, sum = 0.0f;
   int cnt = 0;
@@ -124,9 +120,26 @@ ColumnEstimate measure_symmetry(const Frame<W, H>& f, const FrameStats& st) {
   return e;
 }
 
+template <int W, int H>
+int symmetry_profile(const Frame<W, H>& f, const FrameStats& st, std::array<float, 2 * W>& out) {
+  QuantisedFrame<W, H> qf;
+  quantise_mi(f, st, qf);
+  return symmetry_profile<W, H>(qf, out);
+}
+
+template <int W, int H>
+ColumnEstimate measure_symmetry(const Frame<W, H>& f, const FrameStats& st) {
+  if (!informative(st)) return {};
+  QuantisedFrame<W, H> qf;
+  quantise_mi(f, st, qf);
+  return measure_symmetry<W, H>(qf, st);
+}
+
 #define LRNAV_INSTANTIATE(W, H)                                                                        \
   template int symmetry_profile<W, H>(const Frame<W, H>&, const FrameStats&, std::array<float, 2 * W>&); \
-  template ColumnEstimate measure_symmetry<W, H>(const Frame<W, H>&, const FrameStats&);
+  template ColumnEstimate measure_symmetry<W, H>(const Frame<W, H>&, const FrameStats&);              \
+  template int symmetry_profile<W, H>(const QuantisedFrame<W, H>&, std::array<float, 2 * W>&);        \
+  template ColumnEstimate measure_symmetry<W, H>(const QuantisedFrame<W, H>&, const FrameStats&);
 LRNAV_FOR_EACH_FRAME_SIZE(LRNAV_INSTANTIATE)
 #undef LRNAV_INSTANTIATE
 

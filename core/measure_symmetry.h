@@ -16,10 +16,11 @@
 #include "core/column_estimate.h"
 #include "core/frame.h"
 #include "core/frame_stats.h"
+#include "core/quantise.h"
 
 namespace lrnav {
 
-inline constexpr int kSymmetryBins = 8;
+inline constexpr int kSymmetryBins = kMiBins;
 
 constexpr int symmetry_half_width(int w) { return w / 8 < 2 ? 2 : w / 8; }
 
@@ -30,5 +31,11 @@ int symmetry_profile(const Frame<W, H>& f, const FrameStats& st, std::array<floa
 
 template <int W, int H>
 ColumnEstimate measure_symmetry(const Frame<W, H>& f, const FrameStats& st);
+
+// The same from the frame's shared quantisation (quantise_mi; st: the frame's statistics).
+template <int W, int H>
+int symmetry_profile(const QuantisedFrame<W, H>& qf, std::array<float, 2 * W>& out);
+template <int W, int H>
+ColumnEstimate measure_symmetry(const QuantisedFrame<W, H>& qf, const FrameStats& st);
 
 }  // namespace lrnav

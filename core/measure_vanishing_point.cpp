@@ -11,7 +11,7 @@
 namespace lrnav {
 
 template <int W, int H>
-int vp_profile(const Frame<W, H>& f, const FrameStats& st, float horizon_row,
+int vp_profile(const Frame<W, H>& f, const QuantisedFrame<W, H>& qf, const FrameStats& st, float horizon_row,
                std::array<float, W / 2 + 1>& out) {
   constexpr int DW = W / 2, DH = H / 2, B = kVpBins;
   static_assert(B == 8, "Joint8x8: 8 x 8 cells");
@@ -24,9 +24,9 @@ int vp_profile(const Frame<W, H>& f, const FrameStats& st, float horizon_row,
   constexpr int kRowVec = (DW + 15) / 16;
   constexpr int kRowLanes = 16 * kRowVec;
   const VecQuantiser<B> vq(st);
-  alignas(16) std::array<uint8_t, W * H + kRowLanes> qi;
-  quantise_frame<B>(f, st, qi.data());
-  for (int i = W * H; i < static_cast<int>(qi.size()); ++i) qi[static_cast<size_t>(i)] = 0;
+  // The window's 16-byte loads reach kRowLanes - DW bytes past its last row.
+  static_assert(kRowLanes <= QuantisedFrame<W, H>::kPad, "loads stay inside the padding");
+  const uint8_t* qi = qf.q.data();
   // D's levels pre-multiplied by 8, one padded row of kRowLanes per row of D: a sample's
   // joint cell is qd8 | qi, sixteen samples at a time. D = (a + b + c + d + 2) / 4 of each
   // 2x2 block, quantised like the frame (its values lie in the frame's [min, max]).
@@ -72,7 +72,7 @@ int vp_profile(const Frame<W, H>& f, const FrameStats& st, float horizon_row,
   auto mi_at = [&](int ox, int oy) {
     alignas(16) std::array<uint8_t, kRowLanes * DH> cell;
     for (int v = 0; v < DH; ++v) {
-      const uint8_t* ir = qi.data() + (oy + v) * W + ox;
+      const uint8_t* ir = qi + (oy + v) * W + ox;
 #pragma GCC unroll 4
       for (int k = 0; k < kRowVec; ++k) {
         u8x16 a, b;
@@ -121,11 +121,12 @@ int vp_profile(const Frame<W, H>& f, const FrameStats& st, float horizon_row,
 }
 
 template <int W, int H>
-ColumnEstimate measure_vanishing_point(const Frame<W, H>& f, const FrameStats& st, float horizon_row) {
+ColumnEstimate measure_vanishing_point(const Frame<W, H>& f, const QuantisedFrame<W, H>& qf, const FrameStats& st,
+                                       float horizon_row) {
   ColumnEstimate e;
   if (!informative(st)) return e;
   std::array<float, W / 2 + 1> prof{};
-  const int n = vp_profile<W, H>(f, st, horizon_row, prof);
+  const int n = vp_profile<W, H>(f, qf, st, horizon_row, prof);
   int best = 0;
   float sum = 0.0f;
   for (int i = 0; i < n; ++i) {
@@ -143,10 +144,29 @@ ColumnEstimate measure_vanishing_point(const Frame<W, H>& f, const FrameStats& s
   return e;
 }
 
+template <int W, int H>
+int vp_profile(const Frame<W, H>& f, const FrameStats& st, float horizon_row, std::array<float, W / 2 + 1>& out) {
+  QuantisedFrame<W, H> qf;
+  quantise_mi(f, st, qf);
+  return vp_profile<W, H>(f, qf, st, horizon_row, out);
+}
+
+template <int W, int H>
+ColumnEstimate measure_vanishing_point(const Frame<W, H>& f, const FrameStats& st, float horizon_row) {
+  if (!informative(st)) return {};
+  QuantisedFrame<W, H> qf;
+  quantise_mi(f, st, qf);
+  return measure_vanishing_point<W, H>(f, qf, st, horizon_row);
+}
+
 #define LRNAV_INSTANTIATE(W, H)                                                                    \
   template int vp_profile<W, H>(const Frame<W, H>&, const FrameStats&, float,                      \
                                 std::array<float, W / 2 + 1>&);                                    \
-  template ColumnEstimate measure_vanishing_point<W, H>(const Frame<W, H>&, const FrameStats&, float);
+  template ColumnEstimate measure_vanishing_point<W, H>(const Frame<W, H>&, const FrameStats&, float);     \
+  template int vp_profile<W, H>(const Frame<W, H>&, const QuantisedFrame<W, H>&, const FrameStats&, float, \
+                                std::array<float, W / 2 + 1>&);                                    \
+  template ColumnEstimate measure_vanishing_point<W, H>(const Frame<W, H>&, const QuantisedFrame<W, H>&,   \
+                                                        const FrameStats&, float);
 LRNAV_FOR_EACH_FRAME_SIZE(LRNAV_INSTANTIATE)
 #undef LRNAV_INSTANTIATE
 

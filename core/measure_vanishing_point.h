@@ -18,10 +18,11 @@
 #include "core/column_estimate.h"
 #include "core/frame.h"
 #include "core/frame_stats.h"
+#include "core/quantise.h"
 
 namespace lrnav {
 
-inline constexpr int kVpBins = 8;
+inline constexpr int kVpBins = kMiBins;
 inline constexpr int kVpRowSlack = 1;
 
 // MI (bits) for every column offset ox = 0 .. W/2: at the horizon's row, and the best of the
@@ -33,5 +34,13 @@ int vp_profile(const Frame<W, H>& f, const FrameStats& st, float horizon_row,
 
 template <int W, int H>
 ColumnEstimate measure_vanishing_point(const Frame<W, H>& f, const FrameStats& st, float horizon_row);
+
+// The same with the frame's shared quantisation (quantise_mi of f).
+template <int W, int H>
+int vp_profile(const Frame<W, H>& f, const QuantisedFrame<W, H>& qf, const FrameStats& st, float horizon_row,
+               std::array<float, W / 2 + 1>& out);
+template <int W, int H>
+ColumnEstimate measure_vanishing_point(const Frame<W, H>& f, const QuantisedFrame<W, H>& qf, const FrameStats& st,
+                                       float horizon_row);
 
 }  // namespace lrnav

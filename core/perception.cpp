@@ -190,9 +190,12 @@ const PerceptionOutput& Perception<W, H>::process(const Frame<W, H>& frame, int6
   // The five heading measures.
   const float hr = cfg_.horizon_row;
   o.col[index_of(MeasureId::col_entropy)] = measure_entropy(frame, st);
-  o.col[index_of(MeasureId::col_symmetry)] = measure_symmetry(frame, st);
+  // The symmetry and the self-similarity share one quantisation of the frame.
+  QuantisedFrame<W, H> qf;
+  quantise_mi(frame, st, qf);
+  o.col[index_of(MeasureId::col_symmetry)] = measure_symmetry(qf, st);
   o.col[index_of(MeasureId::col_phase)] = measure_phase(frame, st, hr);
-  o.col[index_of(MeasureId::col_vp)] = measure_vanishing_point(frame, st, hr);
+  o.col[index_of(MeasureId::col_vp)] = measure_vanishing_point(frame, qf, st, hr);
   o.col[index_of(MeasureId::col_lights)] = measure_lights(frame, st, cfg_.lights, hr);
 
   Observations z{};

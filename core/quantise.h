@@ -6,6 +6,7 @@
 // pixels at a time with GCC vector extensions (SSE2 / NEON).
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "core/frame.h"
@@ -67,6 +68,25 @@ void quantise_frame(const Frame<W, H>& f, const FrameStats& st, uint8_t* out, in
   };
   if (vq.full()) run([&](qu8x16 v) { return vq.apply_full(v); });
   else run([&](qu8x16 v) { return vq(v); });
+}
+
+// The frame's levels in the 8 contrast-normalised bins of the mutual-information measures,
+// made once per frame and shared by the symmetry (section 3.2) and the self-similarity
+// (section 3.4) measures. Zero-padded by 2W + 16 bytes, so the measures' 16-byte loads that
+// start in the last row stay inside (they never use the padding's values).
+inline constexpr int kMiBins = 8;
+
+template <int W, int H>
+struct QuantisedFrame {
+  static constexpr int kPad = 2 * W + 16;
+  alignas(16) std::array<uint8_t, static_cast<size_t>(W * H + kPad)> q;
+  const uint8_t* row(int y) const { return q.data() + y * W; }
+};
+
+template <int W, int H>
+void quantise_mi(const Frame<W, H>& f, const FrameStats& st, QuantisedFrame<W, H>& out) {
+  quantise_frame<kMiBins>(f, st, out.q.data());
+  for (int i = W * H; i < W * H + QuantisedFrame<W, H>::kPad; ++i) out.q[static_cast<size_t>(i)] = 0;
 }
 
 }  // namespace lrnav
