@@ -67,6 +67,7 @@ const char* reason_name(Reason r) {
     case Reason::go_straight: return "go_straight";
     case Reason::at_opening_centre: return "at_opening_centre";
     case Reason::path_blocked: return "path_blocked";
+    case Reason::way_ahead_open: return "way_ahead_open";
   }
   return "unknown";
 }
@@ -89,6 +90,10 @@ Status validate(const ExplorerConfig& c, const char** why) {
   else if (c.end_confirm_frames < 1 || c.end_confirm_frames > 100) w = "end_confirm_frames must be 1..100";
   else if (!in(c.end_check_m, 0.0f, 5.0f)) w = "end_check_m must be 0..5";
   else if (!in(c.end_wall_tol_m, 0.01f, 5.0f)) w = "end_wall_tol_m must be 0.01..5";
+  else if (!in(c.open_ahead_drop_bits, 0.0f, 8.0f)) w = "open_ahead_drop_bits must be 0..8";
+  else if (c.open_ahead_frames < 1 || c.open_ahead_frames > 32) w = "open_ahead_frames must be 1..32";
+  else if (!in(c.false_end_skip_m, 0.0f, 10.0f)) w = "false_end_skip_m must be 0..10";
+  else if (!in(c.open_ahead_ref_m, 0.0f, 100.0f)) w = "open_ahead_ref_m must be 0..100";
   else if (!in(c.follow_settle_s, 0.0f, 10.0f)) w = "follow_settle_s must be 0..10";
   else if (!in(c.too_close_m, 0.0f, c.stop_distance_m)) w = "too_close_m must be 0..stop_distance_m";
   else if (!in(c.side_clearance_m, 0.0f, 2.0f)) w = "side_clearance_m must be 0..2";
@@ -161,6 +166,9 @@ void Explorer::reset(int64_t t_us) {
   last_valid_us_ = t_us;
   stall_since_us_ = -1;
   has_corridor_h_ = false;
+  has_ahead_ref_ = false;
+  h_ahead_ref_ = 0.0f;
+  h_open_max_ = 0.0f;
   h_corridor_ = h_wall_ = 0.0f;
   from_stall_ = false;
   blocked_stop_ = false;
@@ -178,6 +186,38 @@ void Explorer::reset(int64_t t_us) {
   n_places_ = 0;
   place_ = -1;
   rng_ = cfg_.seed;
+}
+
+void Explorer::push_ahead(float h) {
+  if (!std::isfinite(h)) return;
+  ahead_h_[static_cast<size_t>(ahead_head_)] = h;
+  ahead_head_ = (ahead_head_ + 1) % kAheadRing;
+  if (ahead_n_ < kAheadRing) ++ahead_n_;
+}
+
+bool Explorer::not_wall_ahead() const {
+  // The wall reference: the last end wall, else the lowest entropy of the last scan.
+  float h_wall = h_wall_;
+  if (h_wall <= 0.0f && scan_n_ > 0) {
+    h_wall = scan_mean_[0];
+    for (int i = 1; i < scan_n_; ++i) h_wall = std::fmin(h_wall, scan_mean_[static_cast<size_t>(i)]);
+  }
+  if (h_wall <= 0.0f || h_open_max_ - h_wall < cfg_.open_min_gain_bits || ahead_n_ < 3) return false;
+  const int n = ahead_n_ < cfg_.open_ahead_frames ? ahead_n_ : cfg_.open_ahead_frames;
+  float sum = 0.0f;
+  for (int k = 1; k <= n; ++k) sum += ahead_h_[static_cast<size_t>((ahead_head_ - k + kAheadRing) % kAheadRing)];
+  return sum / static_cast<float>(n) >= h_wall + cfg_.open_fraction * (h_open_max_ - h_wall);
+}
+
+bool Explorer::ahead_open() const {
+  // The mean of the last open_ahead_frames samples; at the start of a corridor of the ones so
+  // far, at least three (the end and facing-wall confirmations take three frames).
+  const int n = ahead_n_ < cfg_.open_ahead_frames ? ahead_n_ : cfg_.open_ahead_frames;
+  if (cfg_.open_ahead_drop_bits <= 0.0f || !has_ahead_ref_ || n < (cfg_.open_ahead_frames < 3 ? cfg_.open_ahead_frames : 3))
+    return false;
+  float sum = 0.0f;
+  for (int k = 1; k <= n; ++k) sum += ahead_h_[static_cast<size_t>((ahead_head_ - k + kAheadRing) % kAheadRing)];
+  return sum / static_cast<float>(n) >= h_ahead_ref_ - cfg_.open_ahead_drop_bits;
 }
 
 float Explorer::scan_entropy(int i) const {
@@ -213,7 +253,9 @@ void Explorer::enter(State s, Reason r, int64_t t_us) {
     last_valid_us_ = t_us;      // the invalid-perception timer restarts in a new corridor
     end_head_ = end_n_ = 0;     // the perception restarts: so does the end check
     follow_s_ = 0.0;
-    const bool same_corridor = r == Reason::go_straight;
+    ahead_head_ = ahead_n_ = 0;  // the view has changed: the open-ahead test restarts
+    end_skip_m_ = r == Reason::way_ahead_open ? static_cast<double>(cfg_.false_end_skip_m) : 0.0;
+    const bool same_corridor = r == Reason::go_straight || r == Reason::way_ahead_open;
     // In a new corridor the first side probe waits until the robot is clear of the junction
     // it came from (rotating in place near its corners risks the footprint).
     travelled_ = same_corridor ? 0.0 : -static_cast<double>(cfg_.side_probe_first_m);
@@ -291,7 +333,7 @@ Command Explorer::limit(Command c, float dt) {
 Command Explorer::follow(const Input& in) {
   const Percept& p = in.percept;
   const int64_t t = in.t_us;
-  const bool same_corridor = last_reason_ == Reason::go_straight;
+  const bool same_corridor = last_reason_ == Reason::go_straight || last_reason_ == Reason::way_ahead_open;
   const bool settling = elapsed_s(t) < (same_corridor ? 0.3f * cfg_.follow_settle_s : cfg_.follow_settle_s);
   const bool usable = p.valid && p.heading_valid;
   if (!usable) {
@@ -309,10 +351,19 @@ Command Explorer::follow(const Input& in) {
       h_corridor_ = p.entropy;
       corridor_fresh_ = false;
       has_corridor_h_ = true;
+      has_ahead_ref_ = false;
     } else if (p.entropy > h_corridor_) {
       h_corridor_ = p.entropy;
     }
+    if (h_corridor_ > h_open_max_) h_open_max_ = h_corridor_;
+    // The open-ahead reference: frames whose distance estimate does not say "wall close".
+    if (!p.distance_valid || p.distance_m >= cfg_.open_ahead_ref_m) {
+      if (!has_ahead_ref_ || p.entropy > h_ahead_ref_) h_ahead_ref_ = p.entropy;
+      has_ahead_ref_ = true;
+    }
   }
+  if (!settling) push_ahead(p.entropy);
+  const bool open_ahead = ahead_open();
   // One sample per 2 cm of travel (the ring then spans 1.3 m at any speed); in between the
   // newest sample takes the latest distance.
   if (p.distance_valid && std::isfinite(p.distance_m)) {
@@ -330,8 +381,16 @@ Command Explorer::follow(const Input& in) {
     if (p.distance_valid && p.distance_m <= cfg_.stop_distance_m) ++end_frames_;
     else end_frames_ = 0;
     const bool too_close = p.distance_valid && p.distance_m < cfg_.too_close_m;
-    if (end_frames_ >= cfg_.end_confirm_frames && (too_close || end_consistent())) {
-      if (too_close) {
+    // Facing a wall closer than too_close_m the frame is nearly all wall: an entropy well above
+    // the end walls seen so far (h_wall) says the short distance is wrong.
+    const bool wall_close = too_close && !(open_ahead || not_wall_ahead());
+    if (end_frames_ >= cfg_.end_confirm_frames && (open_ahead || (!wall_close && follow_s_ < end_skip_m_) ||
+                                                   (too_close && !wall_close))) {
+      // A short distance with the corridor's entropy ahead (or just after a stop that found the
+      // way open): not an end. Drive on; the estimate is tested again frame by frame.
+      if (end_frames_ == cfg_.end_confirm_frames) ++stats_.false_ends;
+    } else if (end_frames_ >= cfg_.end_confirm_frames && (too_close || end_consistent())) {
+      if (wall_close) {
         enter(State::recover, Reason::facing_wall, t);
       } else {
         ++stats_.ends;
@@ -385,7 +444,7 @@ Command Explorer::follow(const Input& in) {
   Command c;
   c.w_radps = cfg_.heading_gain * err_deg * kDeg;  // turned right -> turn left (CCW)
   float frac = 1.0f;
-  if (p.distance_valid && cfg_.slow_zone_m > 0.0f)
+  if (p.distance_valid && cfg_.slow_zone_m > 0.0f && !open_ahead)
     frac = clampf((p.distance_m - cfg_.stop_distance_m) / cfg_.slow_zone_m, cfg_.min_speed_frac, 1.0f);
   if (settling) frac = std::fmin(frac, 0.5f);
   const float align = 1.0f - std::fabs(err_deg) / cfg_.align_heading_deg;
@@ -689,7 +748,7 @@ int Explorer::choose_direction(const Place& pl, int fwd) {
 bool Explorer::side_probe_point(const Input& in) {
   const Percept& p = in.percept;
   if (cfg_.side_probe_interval_m <= 0.0f) return false;
-  if (p.distance_valid && p.distance_m < cfg_.side_probe_min_end_m) return false;
+  if (p.distance_valid && p.distance_m < cfg_.side_probe_min_end_m && !ahead_open()) return false;
   if (travelled_ < static_cast<double>(cfg_.side_probe_interval_m)) return false;
   travelled_ = 0.0;
   // Probed here before and both sides were walls: no need to stop again.
@@ -832,6 +891,15 @@ Command Explorer::step(const Input& in) {
       const bool still = std::fabs(in.odom.v_mps) < cfg_.stopped_speed_mps &&
                          std::fabs(in.odom.w_radps) < 3.0f * kDeg && std::fabs(cmd_.v_mps) < 1e-3f;
       if ((still && e >= 0.3f) || e > cfg_.stop_timeout_s) {
+        const float h_ahead = sample_n_ > 0 ? sample_sum_ / static_cast<float>(sample_n_) : p.entropy;
+        if (!blocked_stop_ && last_reason_ != Reason::started_at_end && cfg_.open_ahead_drop_bits > 0.0f &&
+            has_ahead_ref_ && h_ahead >= h_ahead_ref_ - cfg_.open_ahead_drop_bits) {
+          // Facing ahead the frame looks down the corridor, not at a wall: a false end.
+          ++stats_.false_ends;
+          --stats_.ends;
+          enter(State::follow, Reason::way_ahead_open, t);
+          break;
+        }
         // Blocked by something in the corridor (not its end wall): the obstacle's entropy is
         // no wall reference; the last end wall's is kept when there is one.
         if (blocked_stop_ && h_wall_ > 0.0f) {

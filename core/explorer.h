@@ -68,6 +68,7 @@ enum class Reason : uint8_t {
   go_straight,           // side probe: no opening taken: back to the corridor axis
   at_opening_centre,     // side_advance: reached the estimated centre of the opening
   path_blocked,          // follow/approach: the safety layer held a protective stop too long
+  way_ahead_open,        // stop_at_end: the entropy facing ahead is the corridor's: no end here
 };
 const char* reason_name(Reason r);
 
@@ -139,6 +140,21 @@ struct ExplorerConfig {
   // reliably (docs/algorithms/explorer.md has the figures); 0.6 m / 0.36 m when enabled.
   float end_check_m = 0.0f;
   float end_wall_tol_m = 0.36f;
+  // The way ahead is open (the entropy cue of chapter 6 against a false end: the distance
+  // estimate can read 1-2.5 m with the end 6-10 m away, while the frame entropy facing a wall
+  // 1.5-2 m away is 0.3-1.2 bits below the corridor's). While the mean entropy of the last
+  // open_ahead_frames follow frames is within open_ahead_drop_bits of the corridor's maximum
+  // (h_corridor; only frames whose distance estimate is at least open_ahead_ref_m or invalid
+  // count, so a corridor entered facing a wall has no reference), a short distance is not an end: no end, no facing-wall recovery, no slow-down,
+  // and side probes go on; at a stop the entropy facing ahead is tested the same way
+  // (stop_at_end -> follow, Reason::way_ahead_open), and after that no end is accepted for
+  // false_end_skip_m of travel. 0 = off. Independently, a facing-wall recovery needs a frame
+  // that looks like a wall: a mean entropy ahead below h_wall + open_fraction * (the run's
+  // highest corridor entropy - h_wall), h_wall being the entropy of the last real end wall.
+  float open_ahead_drop_bits = 0.30f;
+  int open_ahead_frames = 8;
+  float false_end_skip_m = 0.5f;
+  float open_ahead_ref_m = 2.5f;      // the reference: this corridor's frames with distance >= this
   float follow_settle_s = 1.0f;       // after a turn: no end/wall decisions, low speed
   float too_close_m = 0.8f;           // end closer than this: facing a wall -> recover
   float side_clearance_m = 0.10f;     // footprint-to-wall gap (lateral cue) -> recover
@@ -231,6 +247,7 @@ struct ExplorerStats {
   uint32_t memory_hits = 0;          // probe points answered from memory
   uint32_t heading_outliers = 0;     // follow frames steered on odometry instead
   uint32_t blocked = 0;              // ways ahead the safety layer reported blocked
+  uint32_t false_ends = 0;           // short distances not taken as an end: the way ahead is open
   uint32_t state_entries[kStateCount] = {};
 };
 
@@ -341,6 +358,20 @@ class Explorer {
   float h_wall_ = 0.0f;        // entropy facing the end wall at the stop
   bool has_corridor_h_ = false;
   bool corridor_fresh_ = true;
+  // Entropy of the last follow frames facing along the corridor (open_ahead_*).
+  static constexpr int kAheadRing = 32;
+  std::array<float, kAheadRing> ahead_h_{};
+  int ahead_head_ = 0, ahead_n_ = 0;
+  float h_ahead_ref_ = 0.0f;   // max entropy ahead in this corridor, open view (open_ahead_ref_m)
+  bool has_ahead_ref_ = false;
+  float h_open_max_ = 0.0f;    // the highest corridor entropy of the run (not_wall_ahead)
+  [[nodiscard]] bool not_wall_ahead() const;
+  double end_skip_m_ = 0.0;    // no end decision before follow_s_ reaches this
+  void push_ahead(float h);
+ public:
+  // The way ahead is open by the entropy (ExplorerConfig::open_ahead_drop_bits).
+  [[nodiscard]] bool ahead_open() const;
+ private:
 
   // Turns: odometric rotation accumulated from successive theta differences (CCW).
   double theta_ = 0.0;

@@ -301,6 +301,7 @@ TEST(Controller, PerceptionResetWhenANewCorridorBegins) {
   r.drive();
   const int before = r.perc.resets;
   r.perc.sample = corridor(1.2f);  // end of the corridor: stop, probe, turn
+  r.perc.sample.entropy = 3.0f;    // a wall 1.2 m ahead fills the frame (else: a false end)
   r.run(20.0);
   EXPECT_GT(r.perc.resets, before);
 }

@@ -55,7 +55,9 @@ struct Harness {
     q.valid = q.heading_valid = q.distance_valid = true;
     q.heading_deg = heading;
     q.distance_m = dist;
-    q.entropy = 5.2f;
+    // Facing an end wall closer than 2.5 m the frame is mostly wall: its entropy drops
+    // (a short distance with the corridor's entropy is a false end, open_ahead_*).
+    q.entropy = dist < 2.5f ? 3.4f : 5.2f;
     return q;
   }
   void step() {
@@ -798,6 +800,14 @@ TEST(Explorer, ValidateNamesTheBadField) {
   EXPECT_FALSE(validate(c, &why).ok());
   EXPECT_STREQ(why, "too_close_m must be 0..stop_distance_m");
   c = {};
+  c.open_ahead_frames = 0;
+  EXPECT_FALSE(validate(c, &why).ok());
+  EXPECT_STREQ(why, "open_ahead_frames must be 1..32");
+  c = {};
+  c.open_ahead_drop_bits = -0.1f;
+  EXPECT_FALSE(validate(c, &why).ok());
+  EXPECT_STREQ(why, "open_ahead_drop_bits must be 0..8");
+  c = {};
   c.scan_step_deg = NAN;
   EXPECT_FALSE(validate(c, &why).ok());
   Explorer ex;
@@ -812,3 +822,80 @@ TEST(Explorer, WrapPi) {
 }
 
 }  // namespace
+
+// --- false ends: the entropy ahead against a short distance (open_ahead_*) ----------------
+
+namespace lrnav_false_end {
+// The harness's corridor percept with an explicit entropy.
+Percept seen(float dist, float entropy) {
+  Percept q = Harness::corridor(dist);
+  q.entropy = entropy;
+  return q;
+}
+}  // namespace lrnav_false_end
+
+TEST(Explorer, FollowDrivesOnPastAShortDistanceWithTheCorridorsEntropyAhead) {
+  using lrnav_false_end::seen;
+  ExplorerConfig c;
+  c.side_probe_interval_m = 0.0f;
+  Harness h(c);
+  h.to_follow();
+  h.run(1.0);  // corridor frames (10 m, 5.2 bits): the reference
+  h.p = seen(1.2f, 5.15f);  // a short distance, but the frame still looks down the corridor
+  h.run(2.0);
+  EXPECT_EQ(h.ex.state(), State::follow);
+  EXPECT_TRUE(h.ex.ahead_open());
+  EXPECT_GE(h.ex.stats().false_ends, 1u);
+  EXPECT_EQ(h.ex.stats().ends, 0u);
+  EXPECT_NEAR(h.cmd.v_mps, h.cfg.max_speed_mps, 1e-3f) << "no slow-down for a false end";
+  h.p = seen(1.2f, 3.4f);  // the entropy drops: a wall ahead
+  ASSERT_TRUE(h.run_until(State::approach, 1.0));
+  EXPECT_TRUE(h.saw(State::follow, State::approach, Reason::end_detected));
+  EXPECT_FALSE(h.ex.ahead_open());
+}
+
+TEST(Explorer, StopFindsTheWayAheadOpenAndFollowsOn) {
+  using lrnav_false_end::seen;
+  ExplorerConfig c;
+  c.side_probe_interval_m = 0.0f;
+  Harness h(c);
+  h.to_follow();
+  h.run(1.0);
+  h.p = seen(1.4f, 3.4f);  // looks like an end while driving ...
+  ASSERT_TRUE(h.run_until(State::stop_at_end, 5.0));
+  EXPECT_EQ(h.ex.stats().ends, 1u);
+  h.p = seen(1.4f, 5.1f);  // ... but stopped, the frame ahead is the corridor's
+  ASSERT_TRUE(h.run_until(State::follow, h.cfg.stop_timeout_s + 0.5));
+  EXPECT_TRUE(h.saw(State::stop_at_end, State::follow, Reason::way_ahead_open));
+  EXPECT_STREQ(reason_name(Reason::way_ahead_open), "way_ahead_open");
+  EXPECT_EQ(h.ex.stats().ends, 0u);
+  EXPECT_EQ(h.ex.stats().false_ends, 1u);
+  EXPECT_NEAR(h.ex.wall_entropy(), 0.0f, 1e-6f) << "an open view is no wall reference";
+  // For false_end_skip_m no end is taken, whatever the distance (short of facing a wall).
+  h.p = seen(1.4f, 3.4f);
+  h.run(0.9 * h.cfg.false_end_skip_m / (0.5 * h.cfg.max_speed_mps));
+  EXPECT_EQ(h.ex.state(), State::follow);
+  ASSERT_TRUE(h.run_until(State::approach, 5.0));
+  EXPECT_TRUE(h.saw(State::follow, State::approach, Reason::end_detected));
+}
+
+TEST(Explorer, FacingWallRecoveryNeedsAFrameThatLooksLikeAWall) {
+  using lrnav_false_end::seen;
+  ExplorerConfig c;
+  c.side_probe_interval_m = 0.0f;
+  Harness h(c);
+  to_end(h);
+  use_scene(h, Scene{{kPi}});  // a dead end: the end wall's entropy (3.0) is learned
+  ASSERT_TRUE(h.run_until(State::follow, 25.0));
+  ASSERT_TRUE(h.saw(State::probe_second, State::turn_around, Reason::dead_end));
+  EXPECT_NEAR(h.ex.wall_entropy(), 3.0f, 1e-3f);
+  // The new leg starts with a garbage distance of 0.5 m but a corridor-like frame (no
+  // open-ahead reference in this corridor: every distance is short).
+  h.script = [](Harness& hh) { hh.p = seen(0.5f, 5.0f); };
+  h.run(h.cfg.follow_settle_s + 1.0);
+  EXPECT_EQ(h.ex.state(), State::follow) << "5.0 bits is no wall 0.5 m ahead";
+  EXPECT_FALSE(h.ex.ahead_open());
+  h.script = [](Harness& hh) { hh.p = seen(0.5f, 3.1f); };
+  ASSERT_TRUE(h.run_until(State::recover, 1.0));
+  EXPECT_TRUE(h.saw(State::follow, State::recover, Reason::facing_wall));
+}
