@@ -202,7 +202,9 @@ bool Explorer::not_wall_ahead() const {
     h_wall = scan_mean_[0];
     for (int i = 1; i < scan_n_; ++i) h_wall = std::fmin(h_wall, scan_mean_[static_cast<size_t>(i)]);
   }
-  if (h_wall <= 0.0f || h_open_max_ - h_wall < cfg_.open_min_gain_bits || ahead_n_ < 3) return false;
+  if (cfg_.open_ahead_drop_bits <= 0.0f || h_wall <= 0.0f || h_open_max_ - h_wall < cfg_.open_min_gain_bits ||
+      ahead_n_ < 3)
+    return false;
   const int n = ahead_n_ < cfg_.open_ahead_frames ? ahead_n_ : cfg_.open_ahead_frames;
   float sum = 0.0f;
   for (int k = 1; k <= n; ++k) sum += ahead_h_[static_cast<size_t>((ahead_head_ - k + kAheadRing) % kAheadRing)];

@@ -148,10 +148,14 @@ struct ExplorerConfig {
   // count, so a corridor entered facing a wall has no reference), a short distance is not an end: no end, no facing-wall recovery, no slow-down,
   // and side probes go on; at a stop the entropy facing ahead is tested the same way
   // (stop_at_end -> follow, Reason::way_ahead_open), and after that no end is accepted for
-  // false_end_skip_m of travel. 0 = off. Independently, a facing-wall recovery needs a frame
+  // false_end_skip_m of travel. 0 = off (the default: with the production perception it
+  // raised the mean coverage of the seven worlds only from 0.53 to 0.55, seed 1, and with
+  // ground-truth distances it cost coverage on the built-in world, 0.85 -> 0.69, seed 2; see
+  // docs/simulation.md); 0.30 is the tuned value. Independently, a facing-wall recovery needs a frame
   // that looks like a wall: a mean entropy ahead below h_wall + open_fraction * (the run's
-  // highest corridor entropy - h_wall), h_wall being the entropy of the last real end wall.
-  float open_ahead_drop_bits = 0.30f;
+  // highest corridor entropy - h_wall), h_wall being the entropy of the last real end wall
+  // (also off with open_ahead_drop_bits = 0).
+  float open_ahead_drop_bits = 0.0f;
   int open_ahead_frames = 8;
   float false_end_skip_m = 0.5f;
   float open_ahead_ref_m = 2.5f;      // the reference: this corridor's frames with distance >= this

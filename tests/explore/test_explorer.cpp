@@ -838,6 +838,7 @@ TEST(Explorer, FollowDrivesOnPastAShortDistanceWithTheCorridorsEntropyAhead) {
   using lrnav_false_end::seen;
   ExplorerConfig c;
   c.side_probe_interval_m = 0.0f;
+  c.open_ahead_drop_bits = 0.30f;  // off by default
   Harness h(c);
   h.to_follow();
   h.run(1.0);  // corridor frames (10 m, 5.2 bits): the reference
@@ -858,6 +859,7 @@ TEST(Explorer, StopFindsTheWayAheadOpenAndFollowsOn) {
   using lrnav_false_end::seen;
   ExplorerConfig c;
   c.side_probe_interval_m = 0.0f;
+  c.open_ahead_drop_bits = 0.30f;  // off by default
   Harness h(c);
   h.to_follow();
   h.run(1.0);
@@ -883,6 +885,7 @@ TEST(Explorer, FacingWallRecoveryNeedsAFrameThatLooksLikeAWall) {
   using lrnav_false_end::seen;
   ExplorerConfig c;
   c.side_probe_interval_m = 0.0f;
+  c.open_ahead_drop_bits = 0.30f;  // off by default
   Harness h(c);
   to_end(h);
   use_scene(h, Scene{{kPi}});  // a dead end: the end wall's entropy (3.0) is learned
