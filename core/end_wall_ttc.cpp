@@ -20,7 +20,71 @@ void EndWallTtc<W, H>::push(const Frame<W, H>& frame, int64_t t_us) {
   head_ = (head_ + 1) % kEndWallHistory;
   ring_[static_cast<size_t>(head_)] = frame;
   t_us_[static_cast<size_t>(head_)] = t_us;
+  travel_m_[static_cast<size_t>(head_)] = 0.0f;
   if (count_ < kEndWallHistory) ++count_;
+}
+
+template <int W, int H>
+void EndWallTtc<W, H>::push(const Frame<W, H>& frame, int64_t t_us, float travel_m, const EndWallParams& p) {
+  if (count_ > 0 && (t_us <= t_us_[static_cast<size_t>(head_)] || !std::isfinite(travel_m) ||
+                     travel_m < travel_m_[static_cast<size_t>(head_)]))
+    reset();  // time or travel went back
+  // The newest frame is held in the head slot; it stays there (the next frame takes a new
+  // slot) only once it is push_spacing_m beyond the frame before it.
+  bool overwrite = false;
+  if (count_ >= 2) {
+    const int prev = (head_ - 1 + kEndWallHistory) % kEndWallHistory;
+    overwrite = travel_m_[static_cast<size_t>(head_)] - travel_m_[static_cast<size_t>(prev)] < p.push_spacing_m;
+  }
+  if (!overwrite) {
+    head_ = (head_ + 1) % kEndWallHistory;
+    if (count_ < kEndWallHistory) ++count_;
+  }
+  ring_[static_cast<size_t>(head_)] = frame;
+  t_us_[static_cast<size_t>(head_)] = t_us;
+  travel_m_[static_cast<size_t>(head_)] = travel_m;
+}
+
+template <int W, int H>
+EndWallReading EndWallTtc<W, H>::measure_travel(float d_pred_m, float d_sd_m, float vp_col32, const EndWallParams& p,
+                                                float horizon_row) const {
+  last_baseline_s_ = 0.0f;
+  EndWallReading r;
+  if (count_ < 2 || !std::isfinite(vp_col32)) return r;
+  if (!(p.hfov_deg > 1.0f && p.hfov_deg < 179.0f)) return r;
+  const float sd = std::isfinite(d_sd_m) && d_sd_m > 0.0f ? d_sd_m : 0.0f;
+  const float dw = d_pred_m + p.window_sd * sd;
+  const float d = std::isfinite(dw) && dw > p.min_distance_m ? dw : p.min_distance_m;
+  const float want_m = std::fmin(p.expansion * d, p.max_baseline_m);
+  const size_t h = static_cast<size_t>(head_);
+  int best = -1;
+  float best_err = 0.0f, best_b = 0.0f, best_age = 0.0f;
+  for (int k = 1; k < count_; ++k) {
+    const size_t idx = static_cast<size_t>((head_ - k + kEndWallHistory) % kEndWallHistory);
+    const float b = travel_m_[h] - travel_m_[idx];
+    const float age = static_cast<float>(t_us_[h] - t_us_[idx]) * 1e-6f;
+    if (age > p.max_baseline_s || b > p.max_baseline_m) break;
+    if (b < p.min_baseline_m) continue;
+    const float err = std::fabs(b - want_m);
+    if (best < 0 || err < best_err) {
+      best = static_cast<int>(idx);
+      best_err = err;
+      best_b = b;
+      best_age = age;
+    }
+  }
+  if (best < 0 || !(best_age > 0.0f)) return r;
+  const TtcParams t = window(d, vp_col32, p, horizon_row);
+  last_ttc_ = t;
+  last_baseline_s_ = best_age;
+  const TtcFit f = fit_ttc(ring_[static_cast<size_t>(best)], ring_[h], t);
+  if (!f.valid || !(f.sum_g2 > 0.0f)) return r;
+  r.valid = true;
+  r.expansion = f.scale - 1.0f;
+  r.sd_expansion = std::sqrt(p.et_noise * p.et_noise / f.sum_g2 + p.expansion_sd_floor * p.expansion_sd_floor);
+  r.baseline_m = best_b;
+  r.baseline_s = best_age;
+  return r;
 }
 
 template <int W, int H>
@@ -59,6 +123,14 @@ DistanceMeasure EndWallTtc<W, H>::measure(float d_pred_m, float d_sd_m, float sp
 template <int W, int H>
 DistanceMeasure EndWallTtc<W, H>::measure_window(int best, float best_age, float d, float vp_col32,
                                                  const EndWallParams& p, float horizon_row) const {
+  const TtcParams t = window(d, vp_col32, p, horizon_row);
+  last_ttc_ = t;
+  last_baseline_s_ = best_age;
+  return measure_ttc(ring_[static_cast<size_t>(best)], ring_[static_cast<size_t>(head_)], best_age, t);
+}
+
+template <int W, int H>
+TtcParams EndWallTtc<W, H>::window(float d, float vp_col32, const EndWallParams& p, float horizon_row) const {
   // Window about the vanishing point, in this frame's pixel coordinates.
   constexpr float kDegToRad = 0.017453292519943295f;
   const float unit = static_cast<float>(W) / 32.0f;  // frame pixels per 32-pixel unit
@@ -80,9 +152,7 @@ DistanceMeasure EndWallTtc<W, H>::measure_window(int best, float best_age, float
   t.x_max = vx + half;
   t.y_min = hy - up;
   t.y_max = hy + down;
-  last_ttc_ = t;
-  last_baseline_s_ = best_age;
-  return measure_ttc(ring_[static_cast<size_t>(best)], ring_[static_cast<size_t>(head_)], best_age, t);
+  return t;
 }
 
 #define LRNAV_INSTANTIATE_END_WALL(W, H) template class EndWallTtc<W, H>;

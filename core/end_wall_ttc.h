@@ -48,6 +48,38 @@ struct EndWallParams {
   int refine = 2;
   float refine_tol = 0.002f;
   float min_mean_g2 = 4.0f;
+  // Baselines by travelled distance (push() with travel, measure_travel()): the history
+  // keeps frames at least push_spacing_m of travel apart (0.1 m is the render set's frame
+  // spacing at 0.4 m/s and 4 fps, so there every frame is kept; at 30 Hz every fourth), and
+  // the reference is the stored frame whose travel back is closest to expansion * d, at least
+  // min_baseline_m and at most max_baseline_m back (and max_baseline_s old).
+  float push_spacing_m = 0.09f;
+  float min_baseline_m = 0.08f;
+  float max_baseline_m = 1.6f;
+  // Standard error of the expansion: sd(s)^2 = (et_noise)^2 / sum G^2 + expansion_sd_floor^2.
+  // The first term is the least-squares error for noise of et_noise grey levels on the
+  // temporal derivative; the sensor noise alone (sigma 2.5, about 1.8 on a cube's mean
+  // difference) would give ~2, but the readings of open-loop drives in the simulator at 30 Hz
+  // (tests/explore/distance_drive) scatter about 5 times more (heading wobble, walls at the
+  // window's edge, interpolation), and have a floor: et_noise 12.5 and 0.008 give a median
+  // |error| / sd of 0.7-0.85 within 10 m (0.67 for a Gaussian).
+  float et_noise = 12.5f;
+  float expansion_sd_floor = 0.008f;
+};
+
+// The end wall's expansion between a stored frame and the current one, for a filter that
+// observes it directly (KalmanFilter::update_expansion): expansion = s - 1 = baseline_m / d
+// for an end wall d metres ahead of the current frame. Either sign is kept (a far wall's
+// readings scatter about a small positive value; dropping the negative ones, as a time to
+// contact must, would bias the rest towards near walls).
+struct EndWallReading {
+  bool valid = false;
+  float expansion = 0.0f;     // s - 1
+  float sd_expansion = 0.0f;  // its standard error from the window's texture
+  float baseline_m = 0.0f;    // travel between the two frames
+  float baseline_s = 0.0f;    // their time apart
+  // baseline_m / expansion when expanding (the distance this frame alone reads), else 0.
+  float distance_m() const { return expansion > 0.0f ? baseline_m / expansion : 0.0f; }
 };
 
 template <int W, int H>
@@ -59,6 +91,14 @@ class EndWallTtc {
   void reset();
   // Every frame, gated or not, in time order (t_us increasing; an older frame resets).
   void push(const Frame<W, H>& frame, int64_t t_us);
+  // The same with the odometric travel (metres, non-decreasing) at the frame: the newest
+  // frame is always held, older ones only at least p.push_spacing_m of travel apart.
+  void push(const Frame<W, H>& frame, int64_t t_us, float travel_m, const EndWallParams& p);
+  // The end wall's expansion from the stored frame closest to expansion * d of travel back
+  // to the newest frame (baselines by travel: the reading does not depend on the frame rate
+  // or on speed changes within the baseline). d_pred_m, d_sd_m and vp_col32 as in measure().
+  EndWallReading measure_travel(float d_pred_m, float d_sd_m, float vp_col32, const EndWallParams& p,
+                                float horizon_row = std::numeric_limits<float>::quiet_NaN()) const;
   // tau in seconds from the newest pushed frame to contact with the end wall.
   //   d_pred_m    the filter's predicted distance, d_sd_m its standard deviation (they set
   //               the window and the baseline)
@@ -76,10 +116,12 @@ class EndWallTtc {
  private:
   std::array<Frame<W, H>, kEndWallHistory> ring_{};
   std::array<int64_t, kEndWallHistory> t_us_{};
+  std::array<float, kEndWallHistory> travel_m_{};
   int head_ = 0;   // index of the newest frame
   int count_ = 0;  // frames held
   DistanceMeasure measure_window(int best, float best_age, float d, float vp_col32, const EndWallParams& p,
                                  float horizon_row) const;
+  TtcParams window(float d, float vp_col32, const EndWallParams& p, float horizon_row) const;
 
   mutable float last_baseline_s_ = 0.0f;
   mutable TtcParams last_ttc_{};

@@ -102,6 +102,18 @@ void KalmanFilter::reset_distance(float d0_m, float d_dot) {
   for (size_t i = kHeadingMeasures; i < static_cast<size_t>(kMeasures); ++i) rejected_run_[i] = 0;
 }
 
+void KalmanFilter::reset_heading() {
+  x_(kTheta) = p_.theta0_deg;
+  x_(kThetaDot) = p_.theta_dot0;
+  P_.row(kTheta).setZero();
+  P_.col(kTheta).setZero();
+  P_.row(kThetaDot).setZero();
+  P_.col(kThetaDot).setZero();
+  P_(kTheta, kTheta) = p_.sd_theta0 * p_.sd_theta0;
+  P_(kThetaDot, kThetaDot) = p_.sd_theta_dot0 * p_.sd_theta_dot0;
+  for (size_t i = 0; i < static_cast<size_t>(kHeadingMeasures); ++i) rejected_run_[i] = 0;
+}
+
 void KalmanFilter::predict(float dt_s) {
   if (!finite(dt_s) || dt_s < 0.0f) return;
   const float t = dt_s > p_.max_dt_s ? p_.max_dt_s : dt_s;
@@ -187,6 +199,42 @@ bool KalmanFilter::observe_speed(float speed_mps) {
   p_.gate_sigma = 0.0f;  // odometry is trusted, never gated
   const bool ok = scalar_update(kDistDot, -speed_mps, p_.speed_sd * p_.speed_sd, false);
   p_.gate_sigma = saved_gate;
+  if (ok) condition();
+  return ok;
+}
+
+bool KalmanFilter::update_expansion(float expansion, float baseline_m, float sd_expansion, float inflate) {
+  if (!finite(expansion) || !finite(baseline_m) || !(baseline_m > 0.0f) || !finite(sd_expansion) ||
+      !(sd_expansion > 0.0f) || !finite(inflate) || !(inflate >= 1.0f))
+    return false;
+  if (!(expansion > -0.5f && expansion < 1.0f)) return false;  // outside the fit's range
+  constexpr float kMinD = 0.2f;  // linearisation points below are raised to this
+  const float rel = p_.rel_sd[index_of(MeasureId::dist_ttc)];
+  const float d_prior = x_(kDist) > kMinD ? x_(kDist) : kMinD;
+  const float p_dd = P_(kDist, kDist);
+  // The pseudo-measurement of d at the linearisation point di: y = di + (e - b/di) / h',
+  // h' = -b/di^2, with variance r_e / h'^2; the posterior of d alone is then
+  // d_prior + P/(P + r) (y - d_prior) (the iterated EKF). Start from the reading itself when
+  // it clearly expands (then a prior far off needs no long walk), else from the prior.
+  float di = expansion > 2.0f * sd_expansion ? baseline_m / expansion : d_prior;
+  float y = d_prior, r = 0.0f;
+  for (int it = 0; it < 4; ++it) {
+    if (di < kMinD) di = kMinD;
+    const float e_pred = baseline_m / di;
+    const float slope = -e_pred / di;  // d e / d d
+    // The image noise through the linearisation; the model error (walls in the window,
+    // turning) as rel_sd of the larger of prior and linearisation point, as update() does
+    // (a reading that pulls the filter near must not look precise for being near).
+    const float rm = rel * (d_prior > di ? d_prior : di);
+    y = di + (expansion - e_pred) / slope;
+    r = sd_expansion * sd_expansion * inflate / (slope * slope) + rm * rm;
+    if (!finite(y) || !finite(r) || !(r > 0.0f)) return false;
+    const float dn = d_prior + p_dd / (p_dd + r) * (y - d_prior);
+    if (std::fabs(dn - di) < 1e-3f * di) break;
+    di = dn;
+  }
+  if (std::fabs(y) > p_.max_abs_measurement) return false;
+  const bool ok = scalar_update(kDist, y, r, true);
   if (ok) condition();
   return ok;
 }

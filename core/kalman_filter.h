@@ -115,6 +115,9 @@ class KalmanFilter {
   // New corridor: distance back to d0 (its variance to sd_d0^2), heading kept.
   void reset_distance();
   void reset_distance(float d0_m, float d_dot);
+  // Back in the same corridor after turning on the spot (a side probe): heading and its
+  // rate back to the initial values, the distance and its rate kept.
+  void reset_heading();
 
   // Time update over dt seconds (eqs. 5.6, B.17). A negative or non-finite dt is ignored,
   // dt above max_dt_s is clamped.
@@ -128,6 +131,17 @@ class KalmanFilter {
   // d_dot = -speed with standard deviation speed_sd; the distance measures then only have
   // to fix the offset of d. Ignored when not finite or negative.
   bool observe_speed(float speed_mps);
+  // The end wall's expansion between two frames baseline_m of travel apart
+  // (core/end_wall_ttc.h, EndWallReading): e = baseline_m / d, a measurement that is linear
+  // in the image noise but not in d, so the update is an iterated extended Kalman step
+  // (the observation linearised about the posterior, a few Gauss-Newton iterations) rather
+  // than a linear update with b / e: inverting a reading that scatters about a small value
+  // gives a distance whose noise is skewed and, once the contractions are dropped, biased
+  // near. Variance: sd_e^2 * inflate (inflate >= 1: correlated readings) through the
+  // linearisation, plus (rel_sd * max(prior, linearisation point))^2 in metres^2, rel_sd
+  // the model error of dist_ttc (KalmanParams::rel_sd) as in update(); Huber-weighted like
+  // every distance update. Returns whether the update was made.
+  bool update_expansion(float expansion, float baseline_m, float sd_expansion, float inflate = 1.0f);
 
   const Vec4& state() const { return x_; }
   const Mat4& covariance() const { return P_; }

@@ -219,9 +219,8 @@ constexpr int end_cube(float hi, int n_cubes) {
 }  // namespace
 
 template <int W, int H>
-DistanceMeasure measure_ttc(const Frame<W, H>& prev, const Frame<W, H>& cur, float dt_s, const TtcParams& p) {
-  DistanceMeasure out;
-  if (!(dt_s > 0.0f) || !std::isfinite(dt_s)) return out;
+TtcFit fit_ttc(const Frame<W, H>& prev, const Frame<W, H>& cur, const TtcParams& p) {
+  TtcFit out;
   if (!distance_informative(prev) || !distance_informative(cur)) return out;
 
   constexpr float kCx = 0.5f * static_cast<float>(W - 1);
@@ -255,6 +254,7 @@ DistanceMeasure measure_ttc(const Frame<W, H>& prev, const Frame<W, H>& cur, flo
   }
   if (!(gg >= static_cast<double>(p.min_mean_g2) * cubes) || !(gg > 0.0)) return out;
   double s = scale_of(-ge / gg);
+  double last_gg = gg;
 
   std::array<float, static_cast<size_t>(W * H)> warped;
   for (int it = 0; it < p.refine && s > 0.5 && s < 2.0; ++it) {
@@ -265,9 +265,25 @@ DistanceMeasure measure_ttc(const Frame<W, H>& prev, const Frame<W, H>& cur, flo
     if (!(fgg > 0.0)) break;
     const double step = scale_of(-fge / fgg);
     s *= step;
+    last_gg = fgg;
     if (std::fabs(step - 1.0) < static_cast<double>(p.refine_tol)) break;
   }
-  if (!(s > 1.0) || !std::isfinite(s)) return out;  // not expanding: no contact ahead
+  if (!(s > 0.0) || !std::isfinite(s)) return out;
+  out.scale = static_cast<float>(s);
+  out.sum_g2 = static_cast<float>(last_gg);
+  out.cubes = cubes;
+  out.valid = true;
+  return out;
+}
+
+template <int W, int H>
+DistanceMeasure measure_ttc(const Frame<W, H>& prev, const Frame<W, H>& cur, float dt_s, const TtcParams& p) {
+  DistanceMeasure out;
+  if (!(dt_s > 0.0f) || !std::isfinite(dt_s)) return out;
+  const TtcFit f = fit_ttc(prev, cur, p);
+  if (!f.valid) return out;
+  const double s = static_cast<double>(f.scale);
+  if (!(s > 1.0)) return out;  // not expanding: no contact ahead
   const double tau_s = static_cast<double>(dt_s) / (s - 1.0);
   if (!(tau_s > 0.0) || tau_s > static_cast<double>(p.max_tau_s)) return out;
   out.value = static_cast<float>(tau_s);
@@ -275,7 +291,8 @@ DistanceMeasure measure_ttc(const Frame<W, H>& prev, const Frame<W, H>& cur, flo
   return out;
 }
 
-#define LRNAV_INSTANTIATE_TTC(W, H) \
+#define LRNAV_INSTANTIATE_TTC(W, H)                                                                            \
+  template TtcFit fit_ttc<W, H>(const Frame<W, H>&, const Frame<W, H>&, const TtcParams&);                     \
   template DistanceMeasure measure_ttc<W, H>(const Frame<W, H>&, const Frame<W, H>&, float, const TtcParams&);
 LRNAV_FOR_EACH_FRAME_SIZE(LRNAV_INSTANTIATE_TTC)
 #undef LRNAV_INSTANTIATE_TTC

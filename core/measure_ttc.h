@@ -43,6 +43,20 @@ struct TtcParams {
   int min_cubes = 6;  // fewer cubes in the window: invalid
 };
 
+// The least-squares fit behind measure_ttc: the expansion s = Z_prev / Z_cur of the window
+// between the two frames (after the refinement steps; s < 1 is a contraction, kept: a
+// filter that takes s itself needs the readings of both signs to stay unbiased) and the
+// window's texture, the sum of G^2 of the last pass, which sets the standard error of s:
+// var(s) ~ var(Et) / sum(G^2) for noise of variance var(Et) on the temporal derivative.
+struct TtcFit {
+  bool valid = false;   // frames informative, enough cubes and texture in the window
+  float scale = 1.0f;
+  float sum_g2 = 0.0f;  // (grey levels per pixel * pixels)^2 summed over the window's cubes
+  int cubes = 0;
+};
+template <int W, int H>
+TtcFit fit_ttc(const Frame<W, H>& prev, const Frame<W, H>& cur, const TtcParams& p = {});
+
 // value = tau in seconds from cur to contact; invalid when either frame is black, saturated
 // or uniform, dt_s is not positive and finite, the image does not expand, tau > max_tau_s,
 // or the window holds too few cubes or too little texture.

@@ -101,6 +101,10 @@ Status Perception<W, H>::init(const PerceptionConfig& cfg, const Calibration& ca
   if (!std::isfinite(cfg.horizon_row) || cfg.horizon_row > static_cast<float>(H - 1))
     return Errc::invalid_argument;
   if (!(std::isfinite(cfg.near_end_m) && cfg.near_end_m >= 0.0f)) return Errc::invalid_argument;
+  if (!(std::isfinite(cfg.ttc_correlation) && cfg.ttc_correlation >= 0.0f)) return Errc::invalid_argument;
+  if (!(std::isfinite(cfg.ttc_min_speed_mps) && cfg.ttc_min_speed_mps >= 0.0f)) return Errc::invalid_argument;
+  if (!(std::isfinite(cfg.distance_valid_sd_m) && cfg.distance_valid_sd_m >= 0.0f)) return Errc::invalid_argument;
+  if (!(std::isfinite(cfg.distance_valid_rel) && cfg.distance_valid_rel >= 0.0f)) return Errc::invalid_argument;
   for (const LinearModel& m : cal.model) {
     if (!std::isfinite(m.gain) || m.gain == 0.0f || !std::isfinite(m.offset) || !finite_positive(m.variance))
       return Errc::invalid_argument;
@@ -111,7 +115,7 @@ Status Perception<W, H>::init(const PerceptionConfig& cfg, const Calibration& ca
   if (Status s = kf_.configure(kp); !s.ok()) return s;
   cfg_ = cfg;
   cal_ = cal;
-  end_wall_params_ = EndWallParams{};
+  end_wall_params_ = cfg.end_wall;
   end_wall_params_.hfov_deg = cfg.hfov_deg;
   GateParams gp;
   gp.enabled = cfg.gate_enabled;
@@ -132,7 +136,23 @@ void Perception<W, H>::reset() {
   has_prev_frame_ = false;
   kf_.reset();
   end_wall_.reset();
+  travel_m_ = 0.0f;
+  last_update_travel_m_ = 0.0f;
+  has_ttc_update_ = false;
   out_ = PerceptionOutput{};
+}
+
+template <int W, int H>
+void Perception<W, H>::reset_heading() {
+  gate_.reset();
+  has_last_t_ = false;
+  has_prev_frame_ = false;
+  kf_.reset_heading();
+  end_wall_.reset();  // the frames before the turn were taken at another heading
+  const bool valid = out_.distance_valid;
+  out_ = PerceptionOutput{};
+  out_.distance_valid = valid;
+  out_.distance_m = kf_.distance_m();
 }
 
 template <int W, int H>
@@ -147,6 +167,7 @@ const PerceptionOutput& Perception<W, H>::process(const Frame<W, H>& frame, int6
   o.dist_valid.fill(false);
   o.dist_m.fill(0.0f);
   o.dist_raw.fill(0.0f);
+  o.expansion_valid = false;
   if (!initialised_) return o;
 
   // Statistics and histogram in one pass: the histogram gives the gate's entropy and, kept
@@ -175,7 +196,10 @@ const PerceptionOutput& Perception<W, H>::process(const Frame<W, H>& frame, int6
     return o;
   }
 
-  end_wall_.push(frame, t_us);  // every informative frame, gated or not
+  travel_m_ += speed_mps * dt;
+  // Every informative frame, gated or not (by travel: the newest always, older ones spaced).
+  if (cfg_.ttc_by_travel) end_wall_.push(frame, t_us, travel_m_, end_wall_params_);
+  else end_wall_.push(frame, t_us);
   if (gate_.decide(o.entropy) == GateDecision::skip) {
     o.gated = true;
     kf_.step(dt, Observations{}, true);
@@ -217,6 +241,7 @@ const PerceptionOutput& Perception<W, H>::process(const Frame<W, H>& frame, int6
   // in a window about the vanishing point sized from the filter's predicted distance; the
   // Jeffrey divergence and the entropy difference compare with the last processed frame.
   kf_.predict(dt);
+  EndWallReading ew{};
   {
     const float f32 = 16.0f / std::tan(0.5f * cal_.hfov_deg * 0.0174532925f);
     const float h = o.heading_raw_valid ? o.heading_raw_deg : kf_.heading_deg();
@@ -224,9 +249,20 @@ const PerceptionOutput& Perception<W, H>::process(const Frame<W, H>& frame, int6
     if (!std::isfinite(vp_col32)) vp_col32 = 15.5f;
     const float hr32 = hr;  // horizon row in this frame's pixels
     DistanceMeasure dm[kDistanceMeasures] = {};
-    dm[0] = ttc_distance_m(end_wall_.measure(kf_.distance_m(), kf_.distance_sd_m(), speed_mps, vp_col32,
-                                             end_wall_params_, hr32),
-                           speed_mps);
+    if (cfg_.ttc_by_travel) {
+      if (speed_mps >= cfg_.ttc_min_speed_mps)
+        ew = end_wall_.measure_travel(kf_.distance_m(), kf_.distance_sd_m(), vp_col32, end_wall_params_, hr32);
+      // Logged as the distance this frame alone reads (the filter takes the expansion).
+      if (ew.valid && ew.expansion > 0.0f) {
+        o.dist_valid[0] = true;
+        o.dist_raw[0] = ew.distance_m();
+        o.dist_m[0] = cal_.model[index_of(MeasureId::dist_ttc)].apply(o.dist_raw[0]);
+      }
+    } else {
+      dm[0] = ttc_distance_m(end_wall_.measure(kf_.distance_m(), kf_.distance_sd_m(), speed_mps, vp_col32,
+                                               end_wall_params_, hr32),
+                             speed_mps);
+    }
     if (has_prev_frame_ && t_us > prev_frame_t_us_) {
       // measure_jeffrey(prev, cur) and measure_entropy_diff(prev, cur) without recomputing
       // either histogram: both frames passed informative() (the range test of
@@ -261,6 +297,20 @@ const PerceptionOutput& Perception<W, H>::process(const Frame<W, H>& frame, int6
     z[i].weight = hw;
   }
   kf_.update(z);
+  if (ew.valid) {
+    o.expansion_valid = true;
+    o.expansion = ew.expansion;
+    o.expansion_sd = ew.sd_expansion;
+    o.expansion_baseline_m = ew.baseline_m;
+    const float since = travel_m_ - last_update_travel_m_;
+    float inflate = 1.0f;
+    if (cfg_.ttc_correlation > 0.0f && has_ttc_update_)
+      inflate = std::fmax(1.0f, cfg_.ttc_correlation * ew.baseline_m / std::fmax(since, 1e-3f));
+    if (kf_.update_expansion(ew.expansion, ew.baseline_m, ew.sd_expansion, inflate)) {
+      has_ttc_update_ = true;
+      last_update_travel_m_ = travel_m_;
+    }
+  }
   kf_.observe_speed(speed_mps);
   last_t_us_ = t_us;
   has_last_t_ = true;
@@ -271,7 +321,14 @@ const PerceptionOutput& Perception<W, H>::process(const Frame<W, H>& frame, int6
 
   o.valid = true;
   o.heading_valid = o.heading_valid || o.heading_raw_valid;
-  o.distance_valid = o.distance_valid || o.dist_valid[0] || o.dist_valid[1] || o.dist_valid[2];
+  if (cfg_.ttc_by_travel) {
+    // Only on enough evidence: the filter's spread small for the distance it reads.
+    const float d = kf_.distance_m(), sd = kf_.distance_sd_m();
+    o.distance_valid = has_ttc_update_ && std::isfinite(d) && std::isfinite(sd) &&
+                       sd <= cfg_.distance_valid_sd_m + cfg_.distance_valid_rel * d;
+  } else {
+    o.distance_valid = o.distance_valid || o.dist_valid[0] || o.dist_valid[1] || o.dist_valid[2];
+  }
   finish();
   return o;
 }

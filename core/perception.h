@@ -36,6 +36,25 @@ struct PerceptionConfig {
   // measures read the end wall's own edges: within near_end_m of the end (by the filter's
   // predicted distance) their filter weight falls as (d / near_end_m)^4. 0 disables it.
   float near_end_m = 3.5f;
+  // End-wall time-to-collision by travelled distance (docs/algorithms/distance.md, "Frame
+  // rate"): baselines of a fixed travel (integrated from the speed given to process()) and
+  // the filter observing the expansion itself (KalmanFilter::update_expansion). false: the
+  // earlier scheme, baselines by time and speed * tau as a linear measurement of d.
+  bool ttc_by_travel = true;
+  EndWallParams end_wall{};  // its hfov_deg is replaced by hfov_deg above
+  // Consecutive readings share frames, so their errors are correlated: the expansion's
+  // variance can be multiplied by max(1, ttc_correlation * baseline / travel since the
+  // previous update); 0 (the default: inflating made the filter lag behind the real end in
+  // the open-loop drives, tests/explore/distance_drive) leaves it alone.
+  float ttc_correlation = 0.0f;
+  // distance_valid needs the filter's standard deviation of the distance to be at most
+  // distance_valid_sd_m + distance_valid_rel * distance (a filter still near its far initial
+  // value, or coasting on weak evidence, gives no distance the explorer may end on).
+  float distance_valid_sd_m = 0.3f;
+  float distance_valid_rel = 0.25f;
+  // No end-wall reading below this speed: turning on the spot changes the view without
+  // travel, which the travel baselines would read as a change of distance.
+  float ttc_min_speed_mps = 0.05f;
 };
 
 struct PerceptionOutput {
@@ -55,6 +74,12 @@ struct PerceptionOutput {
   std::array<float, kDistanceMeasures> dist_m{};          // per distance measure, metres
   std::array<float, kDistanceMeasures> dist_raw{};        // raw values (speed*tau m, bits, bits)
   std::array<bool, kDistanceMeasures> dist_valid{};
+  // The end-wall reading the filter took (ttc_by_travel): expansion, its standard error and
+  // the travel baseline; expansion_valid false when there was none.
+  bool expansion_valid = false;
+  float expansion = 0.0f;
+  float expansion_sd = 0.0f;
+  float expansion_baseline_m = 0.0f;
 };
 
 // Robust fusion of the calibrated per-measure headings: weighted median (weights
@@ -77,6 +102,10 @@ class Perception {
   const PerceptionOutput& process(const Frame<W, H>& frame, int64_t t_us, float speed_mps);
   // New corridor or after a turn: resets the gate's reference and the filter.
   void reset();
+  // Back on the same corridor's axis after turning on the spot (a side probe): like reset()
+  // but the filter's distance to the end is kept (the robot has not moved), so the explorer
+  // does not start every metre from the filter's far initial value.
+  void reset_heading();
   const PerceptionOutput& output() const { return out_; }
   const Calibration& calibration() const { return cal_; }
 
@@ -93,6 +122,9 @@ class Perception {
   float prev_entropy_ = 0.0f;
   int64_t prev_frame_t_us_ = 0;
   bool has_prev_frame_ = false;
+  float travel_m_ = 0.0f;                // odometric travel since reset (speed * dt)
+  float last_update_travel_m_ = 0.0f;    // travel at the last end-wall update
+  bool has_ttc_update_ = false;
   KalmanFilter kf_{};
   EndWallTtc<W, H> end_wall_{};          // frame history for the end-wall time-to-collision
   EndWallParams end_wall_params_{};

@@ -251,7 +251,11 @@ void Controller::run_explorer(int64_t now_us) {
               static_cast<double>(tr.t_us - started_us_) * 1e-6, explore::state_name(tr.from),
               explore::state_name(tr.to), explore::reason_name(tr.reason));
     // Into a new corridor after a turn: the heading filter starts afresh.
-    if (tr.to == explore::State::follow && tr.from != explore::State::startup) perception_.reset();
+    // Back on the same axis after a side probe (go_straight) the distance to the end is kept.
+    if (tr.to == explore::State::follow && tr.from != explore::State::startup) {
+      if (tr.reason == explore::Reason::go_straight) perception_.reset_heading();
+      else perception_.reset();
+    }
     if (tel_.n_transitions < kTelemetryTransitions)
       tel_.transitions[static_cast<size_t>(tel_.n_transitions++)] = tr;
   }

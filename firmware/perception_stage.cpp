@@ -32,6 +32,7 @@ class CorePerception final : public PerceptionStage {
     return make_perception_sample(o, geo);
   }
   void reset() override { p_.reset(); }
+  void reset_heading() override { p_.reset_heading(); }
   const char* name() const override { return "core"; }
 
  private:

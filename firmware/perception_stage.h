@@ -37,6 +37,9 @@ class PerceptionStage {
   virtual PerceptionSample process(const NavFrame& frame, int64_t t_us, float speed_mps) = 0;
   // A new corridor after a turn: forget the filter state and the gate's reference.
   virtual void reset() {}
+  // Back on the same corridor's axis after a side probe: forget the heading, keep the
+  // distance to the end (the production stage: Perception::reset_heading()).
+  virtual void reset_heading() { reset(); }
   virtual const char* name() const = 0;
 };
 

@@ -118,5 +118,43 @@ TEST(EndWallTtc, BlackFramesAreInvalid) {
   EXPECT_FALSE(ew.measure(5.0f, 0.0f, kSpeed, 15.5f, EndWallParams{}).valid);
 }
 
+
+// Baselines by travel: at 30 Hz the history keeps frames push_spacing_m apart, and the
+// reading is the expansion over about expansion * d of travel whatever the frame rate.
+TEST(EndWallTtc, TravelBaselineIsIndependentOfTheFrameRate) {
+  static EndWallTtc<32, 24> ew;
+  const EndWallParams p;
+  for (const double rate : {4.0, 30.0}) {
+    ew.reset();
+    const double z0 = 8.0, v = 0.4;
+    const int frames = static_cast<int>(rate * 2.5);
+    double z = z0;
+    for (int k = 0; k < frames; ++k) {
+      z = z0 - v * k / rate;
+      ew.push(plane_at(z), static_cast<int64_t>(k * 1e6 / rate), static_cast<float>(z0 - z), p);
+    }
+    const EndWallReading r = ew.measure_travel(static_cast<float>(z), 0.0f, 15.5f, p);
+    ASSERT_TRUE(r.valid) << rate;
+    EXPECT_NEAR(r.baseline_m, p.expansion * z, 0.1) << rate;  // closest stored frame
+    EXPECT_NEAR(r.distance_m(), z, 0.15 * z) << rate;
+    EXPECT_GT(r.sd_expansion, 0.0f);
+    EXPECT_LE(ew.size(), static_cast<int>(1.0 / p.push_spacing_m) + 2);  // 1 m of travel, spaced
+  }
+}
+
+TEST(EndWallTtc, TravelHistoryNeedsTravel) {
+  static EndWallTtc<32, 24> ew;
+  ew.reset();
+  const EndWallParams p;
+  // Standing: every frame replaces the newest, no baseline.
+  for (int k = 0; k < 20; ++k) ew.push(plane_at(5.0), k * 33333, 0.0f, p);
+  EXPECT_EQ(ew.size(), 2);
+  EXPECT_FALSE(ew.measure_travel(5.0f, 0.0f, 15.5f, p).valid);
+  ew.push(plane_at(4.9), 20 * 33333, 0.05f, p);  // travel went back: restart
+  ew.push(plane_at(4.9), 21 * 33333, 0.01f, p);
+  EXPECT_EQ(ew.size(), 1);
+  EXPECT_FALSE(ew.measure_travel(4.9f, 0.0f, std::numeric_limits<float>::quiet_NaN(), p).valid);
+}
+
 }  // namespace
 }  // namespace lrnav

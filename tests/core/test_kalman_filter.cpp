@@ -344,5 +344,61 @@ TEST(KalmanFilter, RandomWalkNoiseGrowsTheDistanceVariance) {
               1e-3f);
 }
 
+
+// The end wall's expansion e = b / d observed directly (update_expansion): unbiased where
+// inverting noisy readings is not, whichever side the filter starts from.
+TEST(KalmanFilter, ExpansionUpdateConvergesWithoutNearBias) {
+  for (const float d0 : {30.0f, 3.0f}) {
+    KalmanParams p = test_params();
+    p.d0_m = d0;
+    p.sd_d0 = 10.0f;
+    p.huber_k = 2.0f;
+    p.rel_sd[index_of(MeasureId::dist_ttc)] = 0.0f;
+    KalmanFilter kf(p);
+    std::mt19937 rng(7);
+    std::normal_distribution<float> noise(0.0f, 0.01f);
+    const float b = 0.3f;
+    float d = 9.0f;
+    for (int k = 0; k < 300; ++k) {
+      kf.predict(1.0f / 15.0f);
+      kf.observe_speed(0.0f);  // standing: the true distance stays 9 m
+      const float e = b / d + noise(rng);
+      ASSERT_TRUE(kf.update_expansion(e, b, 0.01f));
+    }
+    EXPECT_NEAR(kf.distance_m(), d, 0.1f * d) << "start " << d0;
+    EXPECT_LT(kf.distance_sd_m(), 1.0f);
+  }
+}
+
+TEST(KalmanFilter, ExpansionUpdateRejectsBadInput) {
+  KalmanFilter kf(test_params());
+  const KalmanFilter::Vec4 x = kf.state();
+  EXPECT_FALSE(kf.update_expansion(kNaN, 0.3f, 0.01f));
+  EXPECT_FALSE(kf.update_expansion(0.03f, 0.0f, 0.01f));    // no baseline
+  EXPECT_FALSE(kf.update_expansion(0.03f, 0.3f, 0.0f));     // no noise
+  EXPECT_FALSE(kf.update_expansion(0.03f, 0.3f, 0.01f, 0.5f));  // inflation below 1
+  EXPECT_FALSE(kf.update_expansion(5.0f, 0.3f, 0.01f));     // beyond the fit's range
+  EXPECT_FALSE(kf.update_expansion(0.03f, kInf, 0.01f));
+  EXPECT_EQ(kf.state(), x);
+  // A contraction is a valid reading: the wall is far.
+  EXPECT_TRUE(kf.update_expansion(-0.01f, 0.3f, 0.01f));
+  EXPECT_GT(kf.distance_m(), x(KalmanFilter::kDist));
+}
+
+
+TEST(KalmanFilter, ResetHeadingKeepsDistance) {
+  KalmanFilter kf(test_params());
+  for (int k = 0; k < 10; ++k) {
+    kf.predict(0.1f);
+    ASSERT_TRUE(kf.update_expansion(0.05f, 0.3f, 0.005f));
+  }
+  const float d = kf.distance_m(), sd = kf.distance_sd_m();
+  kf.reset_heading();
+  EXPECT_EQ(kf.distance_m(), d);
+  EXPECT_EQ(kf.distance_sd_m(), sd);
+  EXPECT_EQ(kf.heading_deg(), test_params().theta0_deg);
+  EXPECT_NEAR(kf.heading_sd_deg(), test_params().sd_theta0, 1e-4f);
+}
+
 }  // namespace
 }  // namespace lrnav

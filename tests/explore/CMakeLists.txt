@@ -13,6 +13,11 @@ if(TARGET lrnav_drv_sim)
   target_link_libraries(lrnav_explore_simloop PUBLIC lrnav_firmware lrnav_drv_sim PRIVATE lrnav_warnings)
   add_executable(explore_loop explore_loop_main.cpp)
   target_link_libraries(explore_loop PRIVATE lrnav_explore_simloop lrnav_warnings)
+  # Open-loop distance-to-end evaluation at the controller's frame rate (distance_drive.h).
+  add_library(lrnav_distance_drive STATIC distance_drive.cpp)
+  target_link_libraries(lrnav_distance_drive PUBLIC lrnav_firmware lrnav_drv_sim PRIVATE lrnav_warnings)
+  add_executable(distance_drive distance_drive_main.cpp)
+  target_link_libraries(distance_drive PRIVATE lrnav_distance_drive lrnav_warnings)
   lrnav_add_gtest(lrnav_explore_loop_tests
     SOURCES test_closed_loop_truth.cpp
     LIBS lrnav_explore_simloop lrnav_test_paths)

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Tuning tool (not a test): explore_loop [WORLD.toml|builtin] [minutes] [seed] [-v] [-lat]
+// Tuning tool (not a test): explore_loop [WORLD.toml|builtin] [minutes] [seed] [-v] [-lat] [-real]
+//   [-trace FILE] [explorer_field=value ...] [ttc_by_travel=0|1 (perception, with -real)]
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -45,6 +46,10 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "-lat") == 0) { o.lateral = true; continue; }
     if (std::strcmp(argv[i], "-real") == 0) { o.truth_perception = false; continue; }
     if (std::strcmp(argv[i], "-trace") == 0 && i + 1 < argc) { o.trace_csv = argv[++i]; continue; }
+    if (std::strncmp(argv[i], "ttc_by_travel=", 14) == 0) {
+      o.perception.ttc_by_travel = std::atoi(argv[i] + 14) != 0;
+      continue;
+    }
     if (std::strchr(argv[i], '=') != nullptr) {
       if (!set_field(o.controller.explorer, argv[i])) { std::fprintf(stderr, "unknown field: %s\n", argv[i]); return 2; }
       continue;

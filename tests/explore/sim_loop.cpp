@@ -101,7 +101,7 @@ LoopResult run_loop(const sim::World& world, const LoopOptions& opt) {
     auto t = std::make_unique<TruthPerception>(base, map, opt.seed);
     t->lateral = opt.lateral;
     stage = std::move(t);
-  } else if (Status s = fw::make_core_perception(stage); !s) {
+  } else if (Status s = fw::make_core_perception(stage, opt.perception, default_calibration()); !s) {
     res.error = "no production perception in this build";
     return res;
   }

@@ -12,6 +12,7 @@
 #include "drivers/sim/wall_map.h"
 #include "drivers/sim/world.h"
 #include "firmware/controller.h"
+#include "core/perception.h"
 #include "firmware/perception_stage.h"
 
 namespace lrnav::test {
@@ -45,6 +46,7 @@ struct LoopOptions {
   bool truth_perception = true;
   bool lateral = false;
   fw::ControllerConfig controller{};
+  PerceptionConfig perception{};   // the production stage's configuration (-real)
   bool verbose = false;            // transitions to stderr
   const char* trace_csv = nullptr; // per-tick trace file
 };
