@@ -33,147 +33,137 @@ float origin_distance(FloorPoint a, FloorPoint b) {
 using v4f = float __attribute__((vector_size(16)));
 using v4i = int32_t __attribute__((vector_size(16)));
 
+// The split search's sums over the falling points before index i (prefix) and the rising
+// points from index i on (suffix) of count, x, x^2, y - y_v, x (y - y_v), (y - y_v)^2; the
+// points are in increasing x, so a split's left side is a prefix and its right side a suffix.
+// Every value is a multiple of a quarter pixel (squared) below 2^20: the sums are exact.
+struct SideSums {
+  double c = 0, x = 0, xx = 0, y = 0, xy = 0, yy = 0;
+};
+
+constexpr float kTau2 = 1.5f * 1.5f;  // squared residual of an outlier (1.5 px)
+constexpr double kExactRss = kTau2 - 1e-3;  // below it no residual of a side can exceed 1.5 px
+
+// The boundary points as the split search sees them: x, y - y_v, and which wall each point's
+// segment slope allows (falling: left of the split, rising: right of it).
 template <int W>
-struct FixedYvPoints {
-  static_assert(W % 4 == 0, "frame widths are multiples of 4");
-  std::array<v4f, W / 4> x{}, dy{};
-  std::array<v4i, W / 4> fall{}, rise{}, valid{};
-  int chunks = 0;
-  // Pass 0's sums come from these: over the falling points before index i (prefix) and the
-  // rising points from index i on (suffix) of count, x, x^2, y - y_v, x (y - y_v); the points
-  // are in increasing x, so a split's left side is a prefix and its right side a suffix.
-  struct Sums {
-    double c = 0, x = 0, xx = 0, y = 0, xy = 0;
+struct SplitPoints {
+  std::array<float, W> x, dy;  // entries 0 .. n-1 written
+  std::array<bool, W> fall, rise;
+  int n = 0;
+};
+
+// One side of a split: the slope of its line through (x_v, y_v) and its robust cost
+// sum min(r^2, 1.5^2) after the two passes (pass 0: least squares on all its points; pass 1:
+// again without the points more than 1.5 px off, which cost 1.5^2).
+struct SideFit {
+  double cost = 0;
+  float a = 0;
+  bool exact = false;  // pass 0 alone decides: no point is dropped, cost = rss
+};
+
+// Least squares through (x0, y_v) from a side's sums: slope and residual sum of squares,
+//   a = S_dxdy / S_dxdx,  rss = S_dydy - a S_dxdy,
+//   S_dxdx = S_xx - 2 x0 S_x + x0^2 S_c,  S_dxdy = S_xy - x0 S_y  (dx = x - x0).
+// false when the side has fewer than two points (no fit).
+bool side_least_squares(const SideSums& S, double x0, double& a, double& rss) {
+  const double sxx = S.xx - 2.0 * x0 * S.x + x0 * x0 * S.c;
+  if (S.c < 2 || !(sxx >= 1e-9)) return false;
+  const double sxy = S.xy - x0 * S.y;
+  a = sxy / sxx;
+  if (!std::isfinite(static_cast<float>(a))) return false;
+  rss = std::max(0.0, S.yy - a * sxy);
+  return true;
+}
+
+// Pass 0 in closed form. When rss <= 1.5^2 - 1e-3 no residual can exceed 1.5 px: pass 1
+// keeps every point and refits the same line, and the side's cost is rss (exact). Otherwise
+// the cost is at least 1.5^2 - 1e-3 (rss itself, or 1.5^2 for a dropped point), the lower
+// bound returned until side_passes() computes it.
+bool side_pass0(const SideSums& S, float xv, SideFit& f) {
+  double a = 0, rss = 0;
+  if (!side_least_squares(S, xv, a, rss)) return false;
+  f.a = static_cast<float>(a);
+  f.exact = rss <= kExactRss;
+  f.cost = f.exact ? rss : kExactRss;
+  return true;
+}
+
+// The two passes point by point for a side whose pass 0 (f from side_pass0) was not exact:
+// residuals with the float slope as before (the same points dropped), pass 1's sums are the
+// side's sums without the dropped points. With mark, every kept point i gets mark[i] = value.
+template <int W>
+bool side_passes(const SideSums& S, const SplitPoints<W>& q, int i0, int i1, bool left, float xv, SideFit& f,
+                 int8_t* mark = nullptr, int8_t value = 0) {
+  const float a0 = f.a;
+  auto kept = [&](size_t u) {
+    const float r = q.dy[u] - a0 * (q.x[u] - xv);
+    return r * r <= kTau2;
   };
-  std::array<Sums, W + 1> fall_before{}, rise_from{};
-};
-
-template <int W>
-FixedYvPoints<W> fixed_yv_points(const std::array<float, W>& px, const std::array<float, W>& py,
-                                 const std::array<float, W>& slope, int n, float yv, float min_slope) {
-  FixedYvPoints<W> q;
-  q.chunks = (n + 3) / 4;
-  for (int i = 0; i < n; ++i) {
-    const size_t c = static_cast<size_t>(i / 4);
-    const int l = i % 4;
-    const float sl = slope[static_cast<size_t>(i)];
-    q.x[c][l] = px[static_cast<size_t>(i)];
-    q.dy[c][l] = py[static_cast<size_t>(i)] - yv;
-    q.fall[c][l] = sl <= -min_slope ? -1 : 0;
-    q.rise[c][l] = sl >= min_slope ? -1 : 0;
-    q.valid[c][l] = -1;
-  }
-  for (int i = 0; i < n; ++i) {
+  SideSums k = S;
+  int dropped = 0;
+  for (int i = i0; i < i1; ++i) {
     const size_t u = static_cast<size_t>(i);
-    typename FixedYvPoints<W>::Sums t = q.fall_before[u];
-    if (slope[u] <= -min_slope) {
-      const double x = px[u], y = static_cast<double>(py[u] - yv);
-      t.c += 1;
-      t.x += x;
-      t.xx += x * x;
-      t.y += y;
-      t.xy += x * y;
+    if (!(left ? q.fall[u] : q.rise[u])) continue;
+    if (kept(u)) {
+      if (mark != nullptr) mark[u] = value;
+      continue;
     }
-    q.fall_before[u + 1] = t;
+    ++dropped;
+    const double x = q.x[u], y = q.dy[u];
+    k.c -= 1;
+    k.x -= x;
+    k.xx -= x * x;
+    k.y -= y;
+    k.xy -= x * y;
+    k.yy -= y * y;
   }
-  for (int i = n - 1; i >= 0; --i) {
+  double a = 0, rss = 0;
+  if (!side_least_squares(k, xv, a, rss)) return false;
+  f.a = static_cast<float>(a);
+  f.exact = false;
+  f.cost = static_cast<double>(kTau2) * static_cast<double>(dropped);
+  if (dropped == 0 || rss <= kExactRss) {
+    f.cost += rss;  // no kept point is more than 1.5 px off the refit
+    return true;
+  }
+  for (int i = i0; i < i1; ++i) {  // rare: a kept point may be more than 1.5 px off the refit
     const size_t u = static_cast<size_t>(i);
-    typename FixedYvPoints<W>::Sums t = q.rise_from[u + 1];
-    if (slope[u] >= min_slope) {
-      const double x = px[u], y = static_cast<double>(py[u] - yv);
-      t.c += 1;
-      t.x += x;
-      t.xx += x * x;
-      t.y += y;
-      t.xy += x * y;
-    }
-    q.rise_from[u] = t;
+    if (!(left ? q.fall[u] : q.rise[u]) || !kept(u)) continue;
+    const double r = static_cast<double>(q.dy[u]) - a * (static_cast<double>(q.x[u]) - xv);
+    f.cost += std::min(r * r, static_cast<double>(kTau2));
   }
-  return q;
+  return true;
 }
 
-float hsum(v4f v) { return (v[0] + v[1]) + (v[2] + v[3]); }
-int hsum(v4i v) { return (v[0] + v[1]) + (v[2] + v[3]); }
-v4f masked(v4i m, v4f v) { return reinterpret_cast<v4f>(m & reinterpret_cast<v4i>(v)); }
-v4f select(v4i m, v4f a, v4f b) {
-  return reinterpret_cast<v4f>((m & reinterpret_cast<v4i>(a)) | (~m & reinterpret_cast<v4i>(b)));
+using v8s = int16_t __attribute__((vector_size(16)));
+using v16u8 = uint8_t __attribute__((vector_size(16)));
+
+// Eight grey levels as 16-bit lanes (an 8-byte load, interleaved with zeros).
+v8s widen8(const uint8_t* p) {
+  v16u8 b = {};
+  __builtin_memcpy(&b, p, 8);
+  const v16u8 z = {};
+  return reinterpret_cast<v8s>(__builtin_shufflevector(b, z, 0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23));
 }
-
-// The two-pass robust cost of splitting at xv with the lines through (xv, y_v), as fit() in
-// corridor_geometry computes it (side assignment, slopes a = sum dx dy / sum dx^2 per side,
-// points more than 1.5 px off dropped, slopes again, cost sum min(r^2, 1.5^2) with points
-// on no side counting 1.5^2); -1 when either side has too few points. Sums in float here
-// (fit_lines_through_column sums in double): costs agree to ~1e-6.
-// With `fit` given, also the split's final slopes and each point's side (-1, 0, +1).
-template <int W>
-struct FixedYvFit {
-  float al = 0, ar = 0;
-  std::array<int8_t, W> side{};
-};
-
-template <int W>
-float fixed_yv_cost(const FixedYvPoints<W>& q, float xv, int first_not_left, int first_right,
-                    FixedYvFit<W>* fit = nullptr) {
-  constexpr float kTau2 = 1.5f * 1.5f;
-  const v4f vxv = {xv, xv, xv, xv};
-  const v4f lo = vxv - 0.5f, hi = vxv + 0.5f;
-  const v4f tau2 = {kTau2, kTau2, kTau2, kTau2};
-  const size_t nc = static_cast<size_t>(q.chunks);
-  // Pass 0: sides and slopes, from the prefix and suffix sums:
-  //   sum dx dy = S_xy - xv S_y,  sum dx^2 = S_xx - 2 xv S_x + xv^2 S_c  (dx = x - xv).
-  const typename FixedYvPoints<W>::Sums& L = q.fall_before[static_cast<size_t>(first_not_left)];
-  const typename FixedYvPoints<W>::Sums& R = q.rise_from[static_cast<size_t>(first_right)];
-  const double x0 = xv;
-  const double lxx0 = L.xx - 2.0 * x0 * L.x + x0 * x0 * L.c, rxx0 = R.xx - 2.0 * x0 * R.x + x0 * x0 * R.c;
-  if (L.c < 2 || R.c < 2 || !(lxx0 >= 1e-9) || !(rxx0 >= 1e-9)) return -1.0f;
-  float al = static_cast<float>((L.xy - x0 * L.y) / lxx0), ar = static_cast<float>((R.xy - x0 * R.y) / rxx0);
-  if (!std::isfinite(al) || !std::isfinite(ar)) return -1.0f;
-  v4f lxy = {}, lxx = {}, rxy = {}, rxx = {};
-  v4i lc = {}, rc = {};
-  // Pass 0's residuals drop the outliers; pass 1's sums over the points kept.
-  v4f vl = {al, al, al, al}, vr = {ar, ar, ar, ar};
-  lxy = lxx = rxy = rxx = v4f{};
-  lc = rc = v4i{};
-  std::array<v4i, W / 4> kept_l, kept_r;  // written for every chunk below before they are read
-  for (size_t c = 0; c < nc; ++c) {
-    const v4f dx = q.x[c] - vxv;
-    const v4i ml = (q.x[c] < lo) & q.fall[c];
-    const v4i mr = (q.x[c] > hi) & q.rise[c];
-    const v4f r = q.dy[c] - select(ml, vl, vr) * dx;
-    const v4i keep = (r * r <= tau2);
-    const v4i kl = ml & keep, kr = mr & keep;
-    kept_l[c] = kl;
-    kept_r[c] = kr;
-    const v4f xy = dx * q.dy[c], xx = dx * dx;
-    lxy += masked(kl, xy);
-    lxx += masked(kl, xx);
-    rxy += masked(kr, xy);
-    rxx += masked(kr, xx);
-    lc -= kl;
-    rc -= kr;
-  }
-  const float sl = hsum(lxx), sr = hsum(rxx);
-  if (hsum(lc) < 2 || hsum(rc) < 2 || !(sl >= 1e-9f) || !(sr >= 1e-9f)) return -1.0f;
-  al = hsum(lxy) / sl;
-  ar = hsum(rxy) / sr;
-  if (!std::isfinite(al) || !std::isfinite(ar)) return -1.0f;
-  if (fit != nullptr) {
-    fit->al = al;
-    fit->ar = ar;
-    for (size_t c = 0; c < nc; ++c)
-      for (int l = 0; l < 4; ++l) fit->side[c * 4 + static_cast<size_t>(l)] = static_cast<int8_t>(kept_l[c][l] != 0 ? -1 : (kept_r[c][l] != 0 ? 1 : 0));
-  }
-  vl = v4f{al, al, al, al};
-  vr = v4f{ar, ar, ar, ar};
-  v4f cost = {};
-  for (size_t c = 0; c < nc; ++c) {
-    const v4f dx = q.x[c] - vxv;
-    const v4f r = q.dy[c] - select(kept_l[c], vl, vr) * dx;
-    const v4f r2 = r * r;
-    const v4f term = select(kept_l[c] | kept_r[c], select(r2 < tau2, r2, tau2), tau2);
-    cost += masked(q.valid[c], term);
-  }
-  return hsum(cost);
+// Eight non-negative 16-bit lanes as two float vectors (zero-extended to 32 bits, converted).
+void to_float(v8s g, v4f& lo, v4f& hi) {
+  const v8s z = {};
+  lo = __builtin_convertvector(reinterpret_cast<v4i>(__builtin_shufflevector(g, z, 0, 8, 1, 9, 2, 10, 3, 11)), v4f);
+  hi = __builtin_convertvector(reinterpret_cast<v4i>(__builtin_shufflevector(g, z, 4, 12, 5, 13, 6, 14, 7, 15)), v4f);
+}
+bool simd_any(v4i m) { return ((m[0] | m[1]) | (m[2] | m[3])) != 0; }
+// Lane-wise square root, correctly rounded like std::sqrt (the vector instruction where the
+// target has one: SSE sqrtps, AArch64 fsqrt; lane by lane otherwise, e.g. ARMv7 NEON).
+v4f sqrt4(v4f v) {
+#if defined(__SSE__)
+  return __builtin_ia32_sqrtps(v);
+#elif defined(__aarch64__)
+  return __builtin_aarch64_sqrtv4sf(v);
+#else
+  for (int l = 0; l < 4; ++l) v[l] = std::sqrt(v[l]);
+  return v;
+#endif
 }
 
 }  // namespace
@@ -265,86 +255,111 @@ Status corridor_geometry(const Frame<W, H>& f, const GeometryColumns& cols, cons
   out.orientation_valid = true;
   out.orientation_col = csum / wsum;
 
-  // 2. Boundary candidates below the horizon. The smoothed gradient in quarter grey levels
-  // (g4 = gl + 2 gc + gr, exact) and, per column, the sums of v and v^2 of the rows below each
-  // candidate (suffix sums, exact integers) are formed row by row over whole rows (loops of W
-  // that vectorise), so a candidate costs its score alone, not a pass over the column.
+  // 2. Boundary candidates below the horizon, in vectors across columns (GCC vector
+  // extensions: SSE2 / NEON). First the smoothed gradient of every row in quarter grey levels
+  // (g4 = gl + 2 gc + gr, exact in 16-bit lanes, 8 columns a vector; the row is padded with
+  // its own end values, which gives 3 g0 + g1 at the borders) and its frame maximum. Then the
+  // candidates from the bottom row up, 4 columns a vector: the sums of v and v^2 of the rows
+  // below a candidate grow by one row a step (exact in float: at most 47 * 255^2 < 2^24) and
+  // every score is the scalar formula's float operations lane by lane, so the scores and the
+  // choice are the same as one candidate at a time; bottom-up, ties (>=) go to the upper row
+  // as they did top-down with >.
   const float horizon32 = p.horizon_row < 0.0f ? 11.5f : p.horizon_row;
   const int y0 = std::max(0, static_cast<int>(std::floor((horizon32 + 0.5f) / sy - 0.5f)) + 1);
   if (y0 > H - 3) return {};
-  std::array<std::array<int16_t, W>, H> g4;  // rows y0 .. H-2 only (written before read)
-  std::array<std::array<int32_t, W>, H> s1, s2;  // rows y0 .. H-2: sums over rows y+1 .. H-1
-  int gmax4 = 0;
+  static_assert(W % 8 == 0, "frame widths are multiples of 8");
+  static_assert(32 * H == 24 * W, "sx == sy: the local slopes below rely on it");
+  constexpr size_t kC8 = W / 8, kC4 = W / 4;
+  std::array<std::array<float, W>, H> gq;  // 0.25 g4 (grey levels), rows y0 .. H-2 (written before read)
+  v8s gmaxv = {};
   for (int y = y0; y < H - 1; ++y) {
     const uint8_t* r0 = f.row(y);
     const uint8_t* r1 = f.row(y + 1);
-    std::array<int16_t, W> d;
-    for (int x = 0; x < W; ++x) {
-      const int v = static_cast<int>(r1[x]) - static_cast<int>(r0[x]);
-      d[static_cast<size_t>(x)] = static_cast<int16_t>(v < 0 ? -v : v);
+    std::array<int16_t, W + 2> dp;  // |I(x, y+1) - I(x, y)| at dp[x + 1], padded with the end values
+    for (size_t q = 0; q < kC8; ++q) {
+      v8s d = widen8(r1 + 8 * q) - widen8(r0 + 8 * q);
+      d = d < 0 ? -d : d;
+      __builtin_memcpy(&dp[1 + 8 * q], &d, sizeof d);
     }
-    std::array<int16_t, W>& g = g4[static_cast<size_t>(y)];
-    g[0] = static_cast<int16_t>(3 * d[0] + d[1]);
-    for (int x = 1; x < W - 1; ++x) {
-      const size_t u = static_cast<size_t>(x);
-      g[u] = static_cast<int16_t>(d[u - 1] + 2 * d[u] + d[u + 1]);
-    }
-    g[W - 1] = static_cast<int16_t>(d[W - 2] + 3 * d[W - 1]);
-    for (int x = 0; x < W; ++x) gmax4 = std::max(gmax4, static_cast<int>(g[static_cast<size_t>(x)]));
-  }
-  {
-    const uint8_t* rl = f.row(H - 1);
-    for (int x = 0; x < W; ++x) {
-      const int32_t v = rl[x];
-      s1[H - 2][static_cast<size_t>(x)] = v;
-      s2[H - 2][static_cast<size_t>(x)] = v * v;
-    }
-    for (int y = H - 3; y >= y0; --y) {
-      const uint8_t* r = f.row(y + 1);
-      const std::array<int32_t, W>& b1 = s1[static_cast<size_t>(y + 1)];
-      const std::array<int32_t, W>& b2 = s2[static_cast<size_t>(y + 1)];
-      std::array<int32_t, W>& o1 = s1[static_cast<size_t>(y)];
-      std::array<int32_t, W>& o2 = s2[static_cast<size_t>(y)];
-      for (int x = 0; x < W; ++x) {
-        const int32_t v = r[x];
-        o1[static_cast<size_t>(x)] = b1[static_cast<size_t>(x)] + v;
-        o2[static_cast<size_t>(x)] = b2[static_cast<size_t>(x)] + v * v;
-      }
+    dp[0] = dp[1];
+    dp[W + 1] = dp[W];
+    float* gr = gq[static_cast<size_t>(y)].data();
+    for (size_t q = 0; q < kC8; ++q) {
+      v8s l, m, r;
+      __builtin_memcpy(&l, &dp[8 * q], sizeof l);
+      __builtin_memcpy(&m, &dp[8 * q + 1], sizeof m);
+      __builtin_memcpy(&r, &dp[8 * q + 2], sizeof r);
+      const v8s g = l + m + m + r;
+      gmaxv = gmaxv > g ? gmaxv : g;
+      v4f lo, hi;
+      to_float(g, lo, hi);
+      lo *= 0.25f;
+      hi *= 0.25f;
+      __builtin_memcpy(gr + 8 * q, &lo, sizeof lo);
+      __builtin_memcpy(gr + 8 * q + 4, &hi, sizeof hi);
     }
   }
+  int gmax4 = 0;
+  for (int l = 0; l < 8; ++l) gmax4 = std::max(gmax4, static_cast<int>(gmaxv[l]));
   const float gmax = 0.25f * static_cast<float>(gmax4);
   if (!(gmax >= p.min_step)) return {};
-  // Per-row constants of the score: the rows below a candidate, the bottom score; the structure's denominator.
-  std::array<float, H> rows_below{}, bottom_of{};
-  for (int y = y0; y < H - 1; ++y) {
-    rows_below[static_cast<size_t>(y)] = static_cast<float>(H - 1 - y);
-    bottom_of[static_cast<size_t>(y)] = static_cast<float>(y - y0) / static_cast<float>(std::max(1, H - 2 - y0));
-  }
   const float structure_den = std::min(gmax, p.structure_saturation);
-  std::array<int, W> row{};  // boundary between rows row[x] and row[x]+1, or -1
-  row.fill(-1);
-  std::array<float, W> best{};
-  best.fill(-1.0f);
-  for (int y = y0; y < H - 1; ++y) {
-    const size_t yu = static_cast<size_t>(y);
-    const float n_rows = rows_below[yu];
-    for (int x = 0; x < W; ++x) {
-      const size_t u = static_cast<size_t>(x);
-      const float gv = 0.25f * static_cast<float>(g4[yu][u]);
-      if (gv < p.min_step) continue;
-      // The same float operations as summing the column below (the sums are exact integers).
-      const float m = static_cast<float>(s1[yu][u]) / n_rows;
-      const float m2 = static_cast<float>(s2[yu][u]) / n_rows;
-      const float sd = std::sqrt(std::max(0.0f, m2 - m * m));
-      const float hom = std::clamp(1.0f - sd / 32.0f, 0.0f, 1.0f);
-      const float structure = std::min(1.0f, gv / structure_den);
-      const float phi = p.w_structure * structure + p.w_homogeneity * hom + p.w_bottom * bottom_of[yu];
-      if (phi > best[u]) {
-        best[u] = phi;
-        row[u] = y;
+  const float bottom_den = static_cast<float>(std::max(1, H - 2 - y0));
+  std::array<v4f, kC4> s1, s2, best;
+  std::array<v4i, kC4> brow;  // boundary between rows brow and brow + 1, or -1
+  {
+    const uint8_t* rl = f.row(H - 1);
+    for (size_t q = 0; q < kC8; ++q) {
+      v4f v[2];
+      to_float(widen8(rl + 8 * q), v[0], v[1]);
+      for (size_t h = 0; h < 2; ++h) {
+        s1[2 * q + h] = v[h];
+        s2[2 * q + h] = v[h] * v[h];
+        best[2 * q + h] = v4f{} - 1.0f;
+        brow[2 * q + h] = v4i{} - 1;
       }
     }
   }
+  const v4f min_step = v4f{} + p.min_step, zero = {}, one = v4f{} + 1.0f;
+  const v4f sden = v4f{} + structure_den, ws = v4f{} + p.w_structure, wh = v4f{} + p.w_homogeneity;
+  for (int y = H - 2; y >= y0; --y) {
+    const v4f n_rows = v4f{} + static_cast<float>(H - 1 - y);
+    const v4f wb_bottom = v4f{} + p.w_bottom * (static_cast<float>(y - y0) / bottom_den);
+    const v4i yy = v4i{} + y;
+    const float* gr = gq[static_cast<size_t>(y)].data();
+    const uint8_t* rn = f.row(y);  // joins the rows below for the candidate above
+    for (size_t q = 0; q < kC4; ++q) {
+      v4f gv;
+      __builtin_memcpy(&gv, gr + 4 * q, sizeof gv);
+      const v4i ok = gv >= min_step;
+      if (simd_any(ok)) {
+        const v4f m = s1[q] / n_rows, m2 = s2[q] / n_rows;
+        v4f var = m2 - m * m;
+        var = var > zero ? var : zero;
+        const v4f sd = sqrt4(var);
+        v4f hom = one - sd * (1.0f / 32.0f);
+        hom = hom < zero ? zero : hom;
+        hom = one < hom ? one : hom;
+        v4f structure = gv / sden;
+        structure = structure < one ? structure : one;
+        const v4f phi = ws * structure + wh * hom + wb_bottom;
+        const v4i win = ok & (phi >= best[q]);
+        best[q] = win ? phi : best[q];
+        brow[q] = win ? yy : brow[q];
+      }
+    }
+    for (size_t q = 0; q < kC8; ++q) {
+      v4f v[2];
+      to_float(widen8(rn + 8 * q), v[0], v[1]);
+      for (size_t h = 0; h < 2; ++h) {
+        s1[2 * q + h] += v[h];
+        s2[2 * q + h] += v[h] * v[h];
+      }
+    }
+  }
+  std::array<int, W> row;  // boundary between rows row[x] and row[x]+1, or -1
+  for (size_t q = 0; q < kC4; ++q)
+    for (int l = 0; l < 4; ++l) row[4 * q + static_cast<size_t>(l)] = brow[q][l];
   // Horizontal segments of at least l_h columns.
   const float diag = std::sqrt(static_cast<float>(W * W + H * H));
   const int lh = std::max(2, static_cast<int>(std::lround(std::log(p.eta * diag))));
@@ -369,23 +384,30 @@ Status corridor_geometry(const Frame<W, H>& f, const GeometryColumns& cols, cons
       }
       // Local slope of each point: least squares over the points of its segment within
       // lh/2 columns (a segment may bend at the vanishing point, where both walls meet).
+      // The points are consecutive columns: the window sums come from prefix sums of the
+      // column and row offsets within the segment (exact integers), and the slope's numerator
+      // and denominator, which do not change when x or y is shifted, are the same exact values
+      // as in 32-pixel coordinates up to the factor sx^2 = sx sy (a power of two) that cancels.
       const int half = std::max(1, lh / 2);
-      // Coordinates about the point itself: small, exact in float (quarter pixels at most).
-      for (int i = first; i < n; ++i) {
-        const float xc = px[static_cast<size_t>(i)], yc = py[static_cast<size_t>(i)];
-        float sxx = 0, sxy = 0, sx1 = 0, sy1 = 0;
-        int cnt = 0;
-        for (int j = std::max(first, i - half); j <= std::min(n - 1, i + half); ++j) {
-          const float X = px[static_cast<size_t>(j)] - xc, Y = py[static_cast<size_t>(j)] - yc;
-          sxx += X * X;
-          sxy += X * Y;
-          sx1 += X;
-          sy1 += Y;
-          ++cnt;
-        }
-        const float fc = static_cast<float>(cnt);
-        const float den = fc * sxx - sx1 * sx1;
-        pslope[static_cast<size_t>(i)] = den > 1e-9f ? (fc * sxy - sx1 * sy1) / den : 0.0f;
+      const int len = e - x;
+      std::array<int32_t, W + 1> pc, pcc, pr, pcr;  // sums over the first t columns (t <= len written)
+      pc[0] = pcc[0] = pr[0] = pcr[0] = 0;
+      const int r_first = row[static_cast<size_t>(x)];
+      for (int t = 0; t < len; ++t) {
+        const int32_t X = t, Y = row[static_cast<size_t>(x + t)] - r_first;
+        const size_t u = static_cast<size_t>(t);
+        pc[u + 1] = pc[u] + X;
+        pcc[u + 1] = pcc[u] + X * X;
+        pr[u + 1] = pr[u] + Y;
+        pcr[u + 1] = pcr[u] + X * Y;
+      }
+      for (int t = 0; t < len; ++t) {
+        const size_t a = static_cast<size_t>(std::max(0, t - half)), b = static_cast<size_t>(std::min(len - 1, t + half) + 1);
+        const int32_t cnt = static_cast<int32_t>(b - a);
+        const int32_t sx1 = pc[b] - pc[a], sy1 = pr[b] - pr[a];
+        const int32_t dd = cnt * (pcc[b] - pcc[a]) - sx1 * sx1;
+        const int32_t num = cnt * (pcr[b] - pcr[a]) - sx1 * sy1;
+        pslope[static_cast<size_t>(first + t)] = dd > 0 ? static_cast<float>(num) / static_cast<float>(dd) : 0.0f;
       }
     }
     x = e;
@@ -407,7 +429,6 @@ Status corridor_geometry(const Frame<W, H>& f, const GeometryColumns& cols, cons
       side[static_cast<size_t>(i)] = sd;
     }
   };
-  constexpr float kTau2 = 1.5f * 1.5f;
   auto fit = [&](float xv_try, float& al_o, float& ar_o, float& yv_o) -> float {
     assign(xv_try);
     float cost = 0.0f;
@@ -433,17 +454,55 @@ Status corridor_geometry(const Frame<W, H>& f, const GeometryColumns& cols, cons
   float best_cost = -1.0f, xv = out.orientation_col, al = 0, ar = 0, yv = 0;
   int best_k = 0;
   const int steps = static_cast<int>(std::lround(p.vp_search_px / 0.25f));
-  // With a known horizon (the default) every split's two-pass cost comes from fixed_yv_cost(),
-  // the same fit as fit() in a few vectorised passes over the points; all splits first.
-  // With a known horizon (the default) a split's two-pass cost comes from fixed_yv_cost(), the
-  // same fit as fit() in a few vectorised passes over the points. A split whose points on no
-  // side (before the outliers are dropped, from the prefix counts) already cost more than the
-  // best so far cannot win and is not evaluated: exactly the same choice as evaluating all.
+  // With a known horizon (the default) a split's cost is that of its two sides, each fitted
+  // on its own through (x_v, y_v) (side_pass0, side_passes), plus 1.5^2 for every point on no
+  // side: the same two-pass fit as fit(), from prefix sums (closed form) where no residual
+  // can exceed 1.5 px and point by point over one side's points otherwise. A split whose
+  // lower bound (points on no side; sides from pass 0) already costs more than the best so
+  // far is skipped: the same choice as evaluating all.
   constexpr int kMaxSteps = 64;  // vp_search_px <= 16 (params_ok)
-  std::array<int16_t, 2 * kMaxSteps + 1> split_left{}, split_right{};
-  FixedYvPoints<W> pts{};
+  std::array<int16_t, 2 * kMaxSteps + 1> split_left, split_right;  // entries 0 .. 2 steps written
+  std::array<SideSums, W + 1> fall_before, rise_from;              // entries 0 .. n written
+  SplitPoints<W> sp;
   if (p.vp_on_horizon) {
-    pts = fixed_yv_points<W>(px, py, pslope, n, horizon32, p.min_slope);
+    sp.n = n;
+    for (int i = 0; i < n; ++i) {
+      const size_t u = static_cast<size_t>(i);
+      sp.x[u] = px[u];
+      sp.dy[u] = py[u] - horizon32;
+      sp.fall[u] = pslope[u] <= -p.min_slope;
+      sp.rise[u] = pslope[u] >= p.min_slope;
+    }
+    fall_before[0] = SideSums{};
+    for (int i = 0; i < n; ++i) {
+      const size_t u = static_cast<size_t>(i);
+      SideSums t = fall_before[u];
+      if (sp.fall[u]) {
+        const double x = sp.x[u], y = sp.dy[u];
+        t.c += 1;
+        t.x += x;
+        t.xx += x * x;
+        t.y += y;
+        t.xy += x * y;
+        t.yy += y * y;
+      }
+      fall_before[u + 1] = t;
+    }
+    rise_from[static_cast<size_t>(n)] = SideSums{};
+    for (int i = n - 1; i >= 0; --i) {
+      const size_t u = static_cast<size_t>(i);
+      SideSums t = rise_from[u + 1];
+      if (sp.rise[u]) {
+        const double x = sp.x[u], y = sp.dy[u];
+        t.c += 1;
+        t.x += x;
+        t.xx += x * x;
+        t.y += y;
+        t.xy += x * y;
+        t.yy += y * y;
+      }
+      rise_from[u] = t;
+    }
     int first_not_left = 0, first_right = 0;  // splits in increasing x: both only move right
     for (int k = -steps; k <= steps; ++k) {
       const float xt = out.orientation_col + 0.25f * static_cast<float>(k);
@@ -460,13 +519,24 @@ Status corridor_geometry(const Frame<W, H>& f, const GeometryColumns& cols, cons
     float a1 = 0, a2 = 0, y1 = 0;
     float cost = 0.0f;
     if (p.vp_on_horizon) {
-      const int fl = split_left[static_cast<size_t>(k + steps)], fr = split_right[static_cast<size_t>(k + steps)];
-      if (best_cost >= 0.0f) {
-        const double on_side = pts.fall_before[static_cast<size_t>(fl)].c + pts.rise_from[static_cast<size_t>(fr)].c;
-        const float lower_bound = kTau2 * static_cast<float>(static_cast<double>(n) - on_side);
-        if (lower_bound - 1e-3f >= best_cost - 1e-4f) continue;  // margin for the float sums
+      const size_t sk = static_cast<size_t>(k + steps);
+      const int fl = split_left[sk], fr = split_right[sk];
+      const SideSums& L = fall_before[static_cast<size_t>(fl)];
+      const SideSums& R = rise_from[static_cast<size_t>(fr)];
+      const double none = kTau2 * (static_cast<double>(n) - L.c - R.c);
+      // Margins: a cost is a float of exact sums' double arithmetic.
+      auto cannot_win = [&](double lower) { return best_cost >= 0.0f && static_cast<float>(lower) - 1e-4f >= best_cost - 1e-4f; };
+      if (cannot_win(none)) continue;
+      SideFit fl_fit, fr_fit;
+      if (!side_pass0(L, xt, fl_fit) || !side_pass0(R, xt, fr_fit)) continue;
+      if (!fl_fit.exact || !fr_fit.exact) {
+        if (cannot_win(none + fl_fit.cost + fr_fit.cost)) continue;
+        if (!fl_fit.exact && !side_passes(L, sp, 0, fl, true, xt, fl_fit)) continue;
+        if (!fr_fit.exact && !side_passes(R, sp, fr, n, false, xt, fr_fit)) continue;
       }
-      cost = fixed_yv_cost(pts, xt, fl, fr);
+      cost = static_cast<float>(none + fl_fit.cost + fr_fit.cost);
+      a1 = fl_fit.a;
+      a2 = fr_fit.a;
     } else {
       cost = fit(xt, a1, a2, y1);
     }
@@ -494,14 +564,16 @@ Status corridor_geometry(const Frame<W, H>& f, const GeometryColumns& cols, cons
   };
   if (best_cost >= 0.0f) {
     if (p.vp_on_horizon) {
-      // The best split's sides and slopes, from the same vectorised fit that scored it.
-      FixedYvFit<W> best_fit;
+      // The best split's sides: its points kept by pass 0 (al, ar are its final slopes).
       const size_t bk = static_cast<size_t>(best_k + steps);
-      (void)fixed_yv_cost(pts, xv, split_left[bk], split_right[bk], &best_fit);
-      al = best_fit.al;
-      ar = best_fit.ar;
+      const int fl = split_left[bk], fr = split_right[bk];
+      for (int i = 0; i < n; ++i) side[static_cast<size_t>(i)] = 0;
+      SideFit sf;
+      if (side_pass0(fall_before[static_cast<size_t>(fl)], xv, sf))
+        (void)side_passes(fall_before[static_cast<size_t>(fl)], sp, 0, fl, true, xv, sf, side.data(), -1);
+      if (side_pass0(rise_from[static_cast<size_t>(fr)], xv, sf))
+        (void)side_passes(rise_from[static_cast<size_t>(fr)], sp, fr, n, false, xv, sf, side.data(), 1);
       yv = horizon32;
-      for (int i = 0; i < n; ++i) side[static_cast<size_t>(i)] = best_fit.side[static_cast<size_t>(i)];
     } else {
       fit(xv, al, ar, yv);  // restores the sides of the best split
     }
