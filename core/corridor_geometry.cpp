@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/LU>
 
@@ -38,8 +39,9 @@ using v4i = int32_t __attribute__((vector_size(16)));
 // points are in increasing x, so a split's left side is a prefix and its right side a suffix.
 // Every value is a multiple of a quarter pixel (squared) below 2^20: the sums are exact.
 struct SideSums {
-  double c = 0, x = 0, xx = 0, y = 0, xy = 0, yy = 0;
+  double c, x, xx, y, xy, yy;
 };
+constexpr SideSums kNoSums = {0, 0, 0, 0, 0, 0};
 
 constexpr float kTau2 = 1.5f * 1.5f;  // squared residual of an outlier (1.5 px)
 constexpr double kExactRss = kTau2 - 1e-3;  // below it no residual of a side can exceed 1.5 px
@@ -152,7 +154,76 @@ void to_float(v8s g, v4f& lo, v4f& hi) {
   lo = __builtin_convertvector(reinterpret_cast<v4i>(__builtin_shufflevector(g, z, 0, 8, 1, 9, 2, 10, 3, 11)), v4f);
   hi = __builtin_convertvector(reinterpret_cast<v4i>(__builtin_shufflevector(g, z, 4, 12, 5, 13, 6, 14, 7, 15)), v4f);
 }
-bool simd_any(v4i m) { return ((m[0] | m[1]) | (m[2] | m[3])) != 0; }
+bool simd_any(v4i m) {
+  using v2u64 = uint64_t __attribute__((vector_size(16)));
+  const v2u64 q = reinterpret_cast<v2u64>(m);
+  return (q[0] | q[1]) != 0;
+}
+v4f masked(v4i m, v4f v) { return reinterpret_cast<v4f>(m & reinterpret_cast<v4i>(v)); }
+
+// One wall's candidate points (falling ones for the left side, rising ones for the right) in
+// increasing x, compacted: a split's left side is a prefix of the falling points, its right
+// side a suffix of the rising ones. Padded with zeros to whole vectors.
+template <int W>
+struct WallPoints {
+  std::array<float, W + 4> x, dy;
+  int n = 0;
+};
+
+// side_passes() in vectors over the side's points [s, e) of its wall (the same residuals, so
+// the same points dropped; the dropped points' sums are exact in float).
+template <int W>
+bool side_passes_v(const SideSums& S, const WallPoints<W>& q, int s, int e, float xv, SideFit& f) {
+  const float a0 = f.a;
+  const v4f vxv = v4f{} + xv, va = v4f{} + a0, tau2 = v4f{} + kTau2, one = v4f{} + 1.0f;
+  const v4i lane = {0, 1, 2, 3};
+  v4f dc = {}, dx1 = {}, dxx = {}, dy1 = {}, dxy = {}, dyy = {};
+  bool any_drop = false;
+  for (int b = s & ~3; b < e; b += 4) {
+    v4f x, y;
+    __builtin_memcpy(&x, &q.x[static_cast<size_t>(b)], sizeof x);
+    __builtin_memcpy(&y, &q.dy[static_cast<size_t>(b)], sizeof y);
+    const v4f r = y - va * (x - vxv);
+    const v4i idx = lane + b;
+    const v4i drop = (r * r > tau2) & (idx >= s) & (idx < e);
+    if (!simd_any(drop)) continue;
+    any_drop = true;
+    dc += masked(drop, one);
+    dx1 += masked(drop, x);
+    dxx += masked(drop, x * x);
+    dy1 += masked(drop, y);
+    dxy += masked(drop, x * y);
+    dyy += masked(drop, y * y);
+  }
+  if (!any_drop) {
+    double a = 0, rss = 0;
+    if (!side_least_squares(S, xv, a, rss)) return false;
+    f.a = static_cast<float>(a);
+    f.exact = false;
+    f.cost = rss;
+    return true;
+  }
+  auto sum = [](v4f v) { return static_cast<double>((v[0] + v[1]) + (v[2] + v[3])); };
+  const double dropped = sum(dc);
+  const SideSums k = {S.c - dropped, S.x - sum(dx1), S.xx - sum(dxx), S.y - sum(dy1), S.xy - sum(dxy), S.yy - sum(dyy)};
+  double a = 0, rss = 0;
+  if (!side_least_squares(k, xv, a, rss)) return false;
+  f.a = static_cast<float>(a);
+  f.exact = false;
+  f.cost = static_cast<double>(kTau2) * dropped;
+  if (rss <= kExactRss) {
+    f.cost += rss;
+    return true;
+  }
+  for (int i = s; i < e; ++i) {  // rare: a kept point may be more than 1.5 px off the refit
+    const size_t u = static_cast<size_t>(i);
+    const float r0 = q.dy[u] - a0 * (q.x[u] - xv);
+    if (!(r0 * r0 <= kTau2)) continue;
+    const double r = static_cast<double>(q.dy[u]) - a * (static_cast<double>(q.x[u]) - xv);
+    f.cost += std::min(r * r, static_cast<double>(kTau2));
+  }
+  return true;
+}
 // Lane-wise square root, correctly rounded like std::sqrt (the vector instruction where the
 // target has one: SSE sqrtps, AArch64 fsqrt; lane by lane otherwise, e.g. ARMv7 NEON).
 v4f sqrt4(v4f v) {
@@ -464,6 +535,7 @@ Status corridor_geometry(const Frame<W, H>& f, const GeometryColumns& cols, cons
   std::array<int16_t, 2 * kMaxSteps + 1> split_left, split_right;  // entries 0 .. 2 steps written
   std::array<SideSums, W + 1> fall_before, rise_from;              // entries 0 .. n written
   SplitPoints<W> sp;
+  WallPoints<W> fall_pts, rise_pts;
   if (p.vp_on_horizon) {
     sp.n = n;
     for (int i = 0; i < n; ++i) {
@@ -472,8 +544,20 @@ Status corridor_geometry(const Frame<W, H>& f, const GeometryColumns& cols, cons
       sp.dy[u] = py[u] - horizon32;
       sp.fall[u] = pslope[u] <= -p.min_slope;
       sp.rise[u] = pslope[u] >= p.min_slope;
+      if (sp.fall[u]) {
+        fall_pts.x[static_cast<size_t>(fall_pts.n)] = sp.x[u];
+        fall_pts.dy[static_cast<size_t>(fall_pts.n++)] = sp.dy[u];
+      }
+      if (sp.rise[u]) {
+        rise_pts.x[static_cast<size_t>(rise_pts.n)] = sp.x[u];
+        rise_pts.dy[static_cast<size_t>(rise_pts.n++)] = sp.dy[u];
+      }
     }
-    fall_before[0] = SideSums{};
+    for (int l = 0; l < 4; ++l) {
+      fall_pts.x[static_cast<size_t>(fall_pts.n + l)] = fall_pts.dy[static_cast<size_t>(fall_pts.n + l)] = 0.0f;
+      rise_pts.x[static_cast<size_t>(rise_pts.n + l)] = rise_pts.dy[static_cast<size_t>(rise_pts.n + l)] = 0.0f;
+    }
+    fall_before[0] = kNoSums;
     for (int i = 0; i < n; ++i) {
       const size_t u = static_cast<size_t>(i);
       SideSums t = fall_before[u];
@@ -488,7 +572,7 @@ Status corridor_geometry(const Frame<W, H>& f, const GeometryColumns& cols, cons
       }
       fall_before[u + 1] = t;
     }
-    rise_from[static_cast<size_t>(n)] = SideSums{};
+    rise_from[static_cast<size_t>(n)] = kNoSums;
     for (int i = n - 1; i >= 0; --i) {
       const size_t u = static_cast<size_t>(i);
       SideSums t = rise_from[u + 1];
@@ -513,26 +597,28 @@ Status corridor_geometry(const Frame<W, H>& f, const GeometryColumns& cols, cons
       split_right[static_cast<size_t>(k + steps)] = static_cast<int16_t>(first_right);
     }
   }
+  float skip_at = std::numeric_limits<float>::infinity();
   for (int j = 0; j <= 2 * steps; ++j) {  // 0, -1, +1, -2, ...: ties go to the nearest split
-    const int k = (j % 2 == 1 ? -1 : 1) * ((j + 1) / 2);
+    const int k = (j & 1) != 0 ? -((j + 1) >> 1) : (j >> 1);
     const float xt = out.orientation_col + 0.25f * static_cast<float>(k);
     float a1 = 0, a2 = 0, y1 = 0;
     float cost = 0.0f;
     if (p.vp_on_horizon) {
       const size_t sk = static_cast<size_t>(k + steps);
-      const int fl = split_left[sk], fr = split_right[sk];
-      const SideSums& L = fall_before[static_cast<size_t>(fl)];
-      const SideSums& R = rise_from[static_cast<size_t>(fr)];
+      const SideSums& L = fall_before[static_cast<size_t>(split_left[sk])];
+      const SideSums& R = rise_from[static_cast<size_t>(split_right[sk])];
       const double none = kTau2 * (static_cast<double>(n) - L.c - R.c);
-      // Margins: a cost is a float of exact sums' double arithmetic.
-      auto cannot_win = [&](double lower) { return best_cost >= 0.0f && static_cast<float>(lower) - 1e-4f >= best_cost - 1e-4f; };
+      // A split wins only with cost < best - 1e-4; skipped when its lower bound is >= best
+      // (1e-4 of margin for the float of the double sums).
+      auto cannot_win = [&](double lower) { return static_cast<float>(lower) >= skip_at; };
       if (cannot_win(none)) continue;
       SideFit fl_fit, fr_fit;
       if (!side_pass0(L, xt, fl_fit) || !side_pass0(R, xt, fr_fit)) continue;
       if (!fl_fit.exact || !fr_fit.exact) {
         if (cannot_win(none + fl_fit.cost + fr_fit.cost)) continue;
-        if (!fl_fit.exact && !side_passes(L, sp, 0, fl, true, xt, fl_fit)) continue;
-        if (!fr_fit.exact && !side_passes(R, sp, fr, n, false, xt, fr_fit)) continue;
+        const int nl = static_cast<int>(L.c), nr = static_cast<int>(R.c);
+        if (!fl_fit.exact && !side_passes_v(L, fall_pts, 0, nl, xt, fl_fit)) continue;
+        if (!fr_fit.exact && !side_passes_v(R, rise_pts, rise_pts.n - nr, rise_pts.n, xt, fr_fit)) continue;
       }
       cost = static_cast<float>(none + fl_fit.cost + fr_fit.cost);
       a1 = fl_fit.a;
@@ -544,6 +630,7 @@ Status corridor_geometry(const Frame<W, H>& f, const GeometryColumns& cols, cons
     // Ties (equal cost) go to the split nearest the orientation line.
     if (best_cost < 0.0f || cost < best_cost - 1e-4f) {
       best_cost = cost;
+      skip_at = cost;
       best_k = k;
       xv = xt;
       al = a1;
