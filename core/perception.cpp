@@ -154,7 +154,7 @@ const PerceptionOutput& Perception<W, H>::process(const Frame<W, H>& frame, int6
   FrameStats st;
   FrameHistogram hist;
   frame_stats_histogram(frame, st, hist);
-  o.entropy = entropy_bits(hist);
+  o.entropy = frame_histogram_entropy_bits<W, H>(hist);
   // dt since the last frame the filter saw; a clock step backwards counts as 0.
   float dt = 0.0f;
   if (has_last_t_ && t_us > last_t_us_) dt = static_cast<float>(t_us - last_t_us_) * 1e-6f;
