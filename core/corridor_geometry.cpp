@@ -532,8 +532,9 @@ Status corridor_geometry(const Frame<W, H>& f, const GeometryColumns& cols, cons
   // lower bound (points on no side; sides from pass 0) already costs more than the best so
   // far is skipped: the same choice as evaluating all.
   constexpr int kMaxSteps = 64;  // vp_search_px <= 16 (params_ok)
+  // Per split: how many falling points are left of it, how many rising ones right of it.
   std::array<int16_t, 2 * kMaxSteps + 1> split_left, split_right;  // entries 0 .. 2 steps written
-  std::array<SideSums, W + 1> fall_before, rise_from;              // entries 0 .. n written
+  std::array<SideSums, W + 1> fall_before, rise_from;  // sums of the first / last m points of a wall
   SplitPoints<W> sp;
   WallPoints<W> fall_pts, rise_pts;
   if (p.vp_on_horizon) {
@@ -557,44 +558,31 @@ Status corridor_geometry(const Frame<W, H>& f, const GeometryColumns& cols, cons
       fall_pts.x[static_cast<size_t>(fall_pts.n + l)] = fall_pts.dy[static_cast<size_t>(fall_pts.n + l)] = 0.0f;
       rise_pts.x[static_cast<size_t>(rise_pts.n + l)] = rise_pts.dy[static_cast<size_t>(rise_pts.n + l)] = 0.0f;
     }
+    // Sums over the first m falling points and over the last m rising points (m = 0 ..).
+    auto add = [](SideSums t, float xf, float yf) {
+      const double x = xf, y = yf;
+      return SideSums{t.c + 1, t.x + x, t.xx + x * x, t.y + y, t.xy + x * y, t.yy + y * y};
+    };
     fall_before[0] = kNoSums;
-    for (int i = 0; i < n; ++i) {
-      const size_t u = static_cast<size_t>(i);
-      SideSums t = fall_before[u];
-      if (sp.fall[u]) {
-        const double x = sp.x[u], y = sp.dy[u];
-        t.c += 1;
-        t.x += x;
-        t.xx += x * x;
-        t.y += y;
-        t.xy += x * y;
-        t.yy += y * y;
-      }
-      fall_before[u + 1] = t;
+    for (int m = 0; m < fall_pts.n; ++m) {
+      const size_t u = static_cast<size_t>(m);
+      fall_before[u + 1] = add(fall_before[u], fall_pts.x[u], fall_pts.dy[u]);
     }
-    rise_from[static_cast<size_t>(n)] = kNoSums;
-    for (int i = n - 1; i >= 0; --i) {
-      const size_t u = static_cast<size_t>(i);
-      SideSums t = rise_from[u + 1];
-      if (sp.rise[u]) {
-        const double x = sp.x[u], y = sp.dy[u];
-        t.c += 1;
-        t.x += x;
-        t.xx += x * x;
-        t.y += y;
-        t.xy += x * y;
-        t.yy += y * y;
-      }
-      rise_from[u] = t;
+    rise_from[0] = kNoSums;
+    for (int m = 0; m < rise_pts.n; ++m) {
+      const size_t u = static_cast<size_t>(m), v = static_cast<size_t>(rise_pts.n - 1 - m);
+      rise_from[u + 1] = add(rise_from[u], rise_pts.x[v], rise_pts.dy[v]);
     }
-    int first_not_left = 0, first_right = 0;  // splits in increasing x: both only move right
+    // Per split: the falling points left of x_v - 0.5 (a prefix of them) and the rising ones
+    // right of x_v + 0.5 (a suffix); splits in increasing x, so both counts only move one way.
+    int nl = 0, not_right = 0;
     for (int k = -steps; k <= steps; ++k) {
       const float xt = out.orientation_col + 0.25f * static_cast<float>(k);
       const float lo = xt - 0.5f, hi = xt + 0.5f;
-      while (first_not_left < n && px[static_cast<size_t>(first_not_left)] < lo) ++first_not_left;
-      while (first_right < n && !(px[static_cast<size_t>(first_right)] > hi)) ++first_right;
-      split_left[static_cast<size_t>(k + steps)] = static_cast<int16_t>(first_not_left);
-      split_right[static_cast<size_t>(k + steps)] = static_cast<int16_t>(first_right);
+      while (nl < fall_pts.n && fall_pts.x[static_cast<size_t>(nl)] < lo) ++nl;
+      while (not_right < rise_pts.n && !(rise_pts.x[static_cast<size_t>(not_right)] > hi)) ++not_right;
+      split_left[static_cast<size_t>(k + steps)] = static_cast<int16_t>(nl);
+      split_right[static_cast<size_t>(k + steps)] = static_cast<int16_t>(rise_pts.n - not_right);
     }
   }
   float skip_at = std::numeric_limits<float>::infinity();
@@ -616,9 +604,9 @@ Status corridor_geometry(const Frame<W, H>& f, const GeometryColumns& cols, cons
       if (!side_pass0(L, xt, fl_fit) || !side_pass0(R, xt, fr_fit)) continue;
       if (!fl_fit.exact || !fr_fit.exact) {
         if (cannot_win(none + fl_fit.cost + fr_fit.cost)) continue;
-        const int nl = static_cast<int>(L.c), nr = static_cast<int>(R.c);
-        if (!fl_fit.exact && !side_passes_v(L, fall_pts, 0, nl, xt, fl_fit)) continue;
-        if (!fr_fit.exact && !side_passes_v(R, rise_pts, rise_pts.n - nr, rise_pts.n, xt, fr_fit)) continue;
+        const int cl = split_left[sk], cr = split_right[sk];
+        if (!fl_fit.exact && !side_passes_v(L, fall_pts, 0, cl, xt, fl_fit)) continue;
+        if (!fr_fit.exact && !side_passes_v(R, rise_pts, rise_pts.n - cr, rise_pts.n, xt, fr_fit)) continue;
       }
       cost = static_cast<float>(none + fl_fit.cost + fr_fit.cost);
       a1 = fl_fit.a;
@@ -653,13 +641,16 @@ Status corridor_geometry(const Frame<W, H>& f, const GeometryColumns& cols, cons
     if (p.vp_on_horizon) {
       // The best split's sides: its points kept by pass 0 (al, ar are its final slopes).
       const size_t bk = static_cast<size_t>(best_k + steps);
-      const int fl = split_left[bk], fr = split_right[bk];
+      const SideSums& L = fall_before[static_cast<size_t>(split_left[bk])];
+      const SideSums& R = rise_from[static_cast<size_t>(split_right[bk])];
+      int fl = 0, fr = 0;  // the point indices: left side before fl, right side from fr
+      while (fl < n && px[static_cast<size_t>(fl)] < xv - 0.5f) ++fl;
+      fr = fl;
+      while (fr < n && !(px[static_cast<size_t>(fr)] > xv + 0.5f)) ++fr;
       for (int i = 0; i < n; ++i) side[static_cast<size_t>(i)] = 0;
       SideFit sf;
-      if (side_pass0(fall_before[static_cast<size_t>(fl)], xv, sf))
-        (void)side_passes(fall_before[static_cast<size_t>(fl)], sp, 0, fl, true, xv, sf, side.data(), -1);
-      if (side_pass0(rise_from[static_cast<size_t>(fr)], xv, sf))
-        (void)side_passes(rise_from[static_cast<size_t>(fr)], sp, fr, n, false, xv, sf, side.data(), 1);
+      if (side_pass0(L, xv, sf)) (void)side_passes(L, sp, 0, fl, true, xv, sf, side.data(), -1);
+      if (side_pass0(R, xv, sf)) (void)side_passes(R, sp, fr, n, false, xv, sf, side.data(), 1);
       yv = horizon32;
     } else {
       fit(xv, al, ar, yv);  // restores the sides of the best split
