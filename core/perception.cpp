@@ -178,7 +178,7 @@ const PerceptionOutput& Perception<W, H>::process(const Frame<W, H>& frame, int6
   end_wall_.push(frame, t_us);  // every informative frame, gated or not
   if (gate_.decide(o.entropy) == GateDecision::skip) {
     o.gated = true;
-    kf_.step(dt, Observations{}, true);
+    kf_.predict(dt);  // = kf_.step(dt, z, /*gated=*/true), without an empty observation set
     kf_.observe_speed(speed_mps);
     last_t_us_ = t_us;
     has_last_t_ = true;
