@@ -4,7 +4,7 @@
 # here from their sources alone, so the fuzz build does not build the whole firmware.
 set(fw ${PROJECT_SOURCE_DIR}/firmware)
 add_library(lrnav_fuzz_fw STATIC ${fw}/config.cpp ${fw}/args.cpp ${fw}/dataset.cpp ${fw}/json_mini.cpp
-  ${fw}/geometry_stage.cpp ${fw}/replay_session.cpp)
+  ${fw}/geometry_stage.cpp ${fw}/replay_session.cpp ${fw}/image_entropy.cpp)
 target_link_libraries(lrnav_fuzz_fw PUBLIC lrnav_core lrnav_hal lrnav_drv_file lrnav_drv_p3at PkgConfig::TOMLPP
   PkgConfig::TURBOJPEG)
 
