@@ -29,6 +29,8 @@ step_done() {  # step_done NAME: records the time since the previous step
 }
 failed=()
 
+# LRNAV_CI_SKIP_CROSS=1 leaves out the two cross builds (a quicker local run; CI runs them).
+if [ "${LRNAV_CI_SKIP_CROSS:-0}" != 1 ]; then
 echo "== aarch64 cross build, tests under qemu-aarch64"
 cmake --preset aarch64 >/dev/null
 cmake --build --preset aarch64
@@ -48,6 +50,7 @@ echo "== armhf cross build"
 cmake --preset armhf >/dev/null
 cmake --build --preset armhf --target lrnav
 step_done "armhf build (lrnav)"
+fi
 
 # The sanitizer and fuzz steps (2-5 below); with LRNAV_CI_SANITIZERS=0 the host step is one
 # plain tree with the whole suite (the fuzz corpora and regression inputs are replayed there

@@ -13,7 +13,10 @@ trap 'rm -rf "$work"' EXIT
 deb=$(ls "$work"/out/lrnav_*.deb)
 echo "package: $(basename "$deb")"
 dpkg-deb --info "$deb"
-dpkg-deb --info "$deb" | grep -q "Package: lrnav"
+# Not `| grep -q`: with pipefail, grep -q may exit at its first match while dpkg-deb is still
+# writing, and the SIGPIPE fails the pipeline (seen once in CI).
+info=$(dpkg-deb --info "$deb")
+grep -q "Package: lrnav" <<<"$info"
 root=$work/root
 dpkg-deb -x "$deb" "$root"
 dpkg-deb -e "$deb" "$work/control"
