@@ -26,9 +26,13 @@ function(lrnav_add_fuzzer name)
     list(APPEND args -dict=${CMAKE_CURRENT_SOURCE_DIR}/${name}.dict)
   endif()
   # The seed corpus is read-only; new inputs go to a scratch corpus in the build dir.
+  # The options are joined with spaces: a CMake list inside the sh -c string would join them
+  # with ';', and sh would then run the fuzzer with -runs only (no corpus, dictionary,
+  # -max_len or artifact folder), which is what happened until session 3.
+  list(JOIN args " " args_line)
   add_test(NAME fuzz_${name}
     COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=0
-            sh -c "mkdir -p ${work}/corpus && exec $<TARGET_FILE:fuzz_${name}> ${args} ${work}/corpus ${corpus}")
+            sh -c "mkdir -p ${work}/corpus && exec $<TARGET_FILE:fuzz_${name}> ${args_line} ${work}/corpus ${corpus}")
   set_tests_properties(fuzz_${name} PROPERTIES TIMEOUT 1800 LABELS fuzz)
   add_dependencies(lrnav_fuzzers fuzz_${name})
 endfunction()

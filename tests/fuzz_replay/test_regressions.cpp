@@ -92,5 +92,27 @@ TEST(FuzzRegression, NonAsciiInStringsAndCommentsIsStillAccepted) {
   EXPECT_EQ(ps.line, 4);
 }
 
+// fuzz_config / fuzz_world (session 3): a quote where no string can start ("33'", "--\"") is
+// no string for toml++, whose error path then classified the next code point (U+FEDF) with
+// the same faulty table. The prescan now opens a string only where TOML allows one.
+TEST(FuzzRegression, StrayQuoteDoesNotHideNonAscii) {
+  TomlPrescan ps;
+  const std::string a = "99=99=33'2499=99\xef\xbb\x9fz";
+  EXPECT_FALSE(toml_prescan(a.data(), a.size(), ps));
+  EXPECT_EQ(ps.line, 1);
+  EXPECT_EQ(ps.offset, 16u);
+  const std::string b = "b=--\"\xef\xbb\x9f";
+  EXPECT_FALSE(toml_prescan(b.data(), b.size(), ps));
+  const std::string c = "a = \"x\" \"\xc3\xa9\"\n";  // after a closed string
+  EXPECT_FALSE(toml_prescan(c.data(), c.size(), ps));
+  // Where strings may start, non-ASCII inside them stays accepted.
+  const std::string ok = "\"k\xc3\xa9\" = 1\n[t.\"\xc3\xa9\"]\nv = [\"\xc3\xa9\", '\xc3\xa9']\nw = { a = \"\xc3\xa9\" }\n";
+  EXPECT_TRUE(toml_prescan(ok.data(), ok.size(), ps)) << ps.line;
+  sim::World w;
+  std::string err;
+  EXPECT_EQ(sim::parse_world(b, "w.toml", w, err).code, Errc::invalid_argument);
+  EXPECT_EQ(err, "w.toml:1: non-ASCII character outside a string or comment (TOML allows them only there)");
+}
+
 }  // namespace
 }  // namespace lrnav
