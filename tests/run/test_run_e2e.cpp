@@ -117,6 +117,9 @@ TEST_F(Run, ExploresNotifiesAndStopsTheMotorsOnSigterm) {
   ASSERT_TRUE(wait_for([&] { return notify_->count_prefix("READY=1") > 0 || !child->running(); }, 15000))
       << stderr_text();
   ASSERT_TRUE(child->running()) << stderr_text();
+  // READY follows the ENABLE 1 on the wire; the simulated controller's thread may not have
+  // read it yet (seen under ThreadSanitizer).
+  wait_for([&] { return server_.with([](SimController& c) { return c.motors_enabled(); }); }, 2000);
   EXPECT_TRUE(server_.with([](SimController& c) { return c.motors_enabled(); }));
   ASSERT_TRUE(wait_for([&] { return nonzero_velocity_sent(tap_->commands()); }, 15000))
       << "no velocity command reached the base\n" << stderr_text();
@@ -141,7 +144,14 @@ TEST_F(Run, ExploresNotifiesAndStopsTheMotorsOnSigterm) {
   std::printf("[ lrnav run ] VmRSS %ld kB (anon %ld, file %ld, shmem %ld), VmHWM %ld kB\n", rss, anon, file, shmem,
               hwm);
   std::printf("[ lrnav run ] largest resident mappings:\n%s", test::largest_mappings(child->pid(), 8).c_str());
-  if (std::string(LRNAV_EMULATOR).empty()) {
+  // Natively and uninstrumented only: under an emulator the pid is the emulator's, and a
+  // sanitizer's shadow memory and allocator (TSan: 24 MiB here) are not the program's.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  constexpr bool kSanitized = true;
+#else
+  constexpr bool kSanitized = false;
+#endif
+  if (std::string(LRNAV_EMULATOR).empty() && !kSanitized) {
     EXPECT_GT(rss, 0);
     EXPECT_LE(rss, 8 * 1024) << "issue 7: lrnav run at most 8 MiB resident";
   }
