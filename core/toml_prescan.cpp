@@ -40,19 +40,19 @@ bool toml_prescan(const char* s, size_t n, TomlPrescan& out) {
           out.offset = i;
           return false;
         }
+        // A stray quote (where no string may start) falls through to the last branch: toml++
+        // rejects the line, and what follows it is not a string.
         if (c == '#') {
           ctx = Ctx::comment;
-        } else if ((c == '"' || c == '\'') && !string_may_start(prev)) {
-          prev = c;  // a stray quote: toml++ rejects the line; what follows is not a string
-        } else if (three(s, n, i, '"')) {
+        } else if (string_may_start(prev) && three(s, n, i, '"')) {
           ctx = Ctx::ml_basic;
           i += 2;
-        } else if (three(s, n, i, '\'')) {
+        } else if (string_may_start(prev) && three(s, n, i, '\'')) {
           ctx = Ctx::ml_literal;
           i += 2;
-        } else if (c == '"') {
+        } else if (string_may_start(prev) && c == '"') {
           ctx = Ctx::basic;
-        } else if (c == '\'') {
+        } else if (string_may_start(prev) && c == '\'') {
           ctx = Ctx::literal;
         } else if (c != ' ' && c != '\t') {
           prev = c;
