@@ -45,6 +45,7 @@
 #include "firmware/commands.h"
 #include "firmware/sim_serve.h"
 #include "firmware/sim_session.h"
+#include "firmware/thread_cpu_clock.h"
 
 namespace lrnav::fw {
 namespace {
@@ -258,12 +259,13 @@ int cmd_sim(int argc, char** argv) {
     return 2;
   }
 
-  HostClock host;
+  HostClock host;       // wall time: --realtime pacing and wall_s
+  ThreadCpuClock work;  // the scheduler's work clock: CPU time of this thread
   StderrLog log;
   log.threshold = a.has("--verbose") ? hal::LogLevel::info : hal::LogLevel::warning;
   SimSessionOptions opt;
   opt.seed = static_cast<uint64_t>(seed);
-  SimSession session(world, opt, host, log);
+  SimSession session(world, opt, work, log);
   if (Status s = session.start(std::move(perception)); !s) {
     std::fprintf(stderr, "lrnav sim: the controller did not start: %s\n", errc_name(s.code));
     return 2;
