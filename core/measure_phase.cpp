@@ -25,42 +25,79 @@ constexpr float kInvS02 = 1.0f / kS02;
 constexpr float kS0C0 = 0.2036f;  // s0 sqrt(1 - s0^2) = 0.20336, rounded up: the support may only grow
 constexpr float kUnbounded = 1e9f;
 
+// Lane-wise square root (GCC's vector extensions have none; four scalar roots per group of
+// four edges).
+inline simd::f32x4 sqrt4(simd::f32x4 v) {
+  return simd::f32x4{std::sqrt(v[0]), std::sqrt(v[1]), std::sqrt(v[2]), std::sqrt(v[3])};
+}
+
+
 // Sobel gradients of the interior pixels (zero on the border rows and columns), from the
-// column sums s = a + 2b + c and differences d = c - a of each row's three rows, in float
-// lanes of four (exact: |g| <= 1020). Returns the largest squared magnitude.
+// column sums s = a + 2b + c and differences d = c - a of each row's three rows, in int16
+// lanes of eight (|s| <= 1020, |g| <= 1020), converted to float for the products (exact).
+// Returns the largest squared magnitude.
+using i16x8 = int16_t __attribute__((vector_size(16)));
+
+inline i16x8 load16(const int16_t* p) {
+  i16x8 v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store16(int16_t* p, i16x8 v) { __builtin_memcpy(p, &v, sizeof v); }
+
+// Eight int16 lanes as two float vectors: interleaving a lane with itself and shifting the
+// 32-bit lane right by 16 sign-extends it (punpcklwd + psrad on SSE2, zip + sshr on NEON).
+inline void widen_i16(i16x8 v, float* out) {
+  using namespace simd;
+  const i32x4 lo = reinterpret_cast<i32x4>(__builtin_shufflevector(v, v, 0, 0, 1, 1, 2, 2, 3, 3)) >> 16;
+  const i32x4 hi = reinterpret_cast<i32x4>(__builtin_shufflevector(v, v, 4, 4, 5, 5, 6, 6, 7, 7)) >> 16;
+  store(out, __builtin_convertvector(lo, f32x4));
+  store(out + 4, __builtin_convertvector(hi, f32x4));
+}
+
 template <int W, int H>
 float sobel(const Frame<W, H>& f, float* gx, float* gy, float* m2) {
   using namespace simd;
-  static_assert((W * H) % 16 == 0);
-  float img[W * H];
-  for (int i = 0; i < W * H; i += 16) widen_u8(f.px.data() + i, img + i);
+  static_assert((W * H) % 16 == 0 && W % 8 == 0);
+  int16_t img[W * H];
+  for (int i = 0; i < W * H; i += 16) {
+    u8x16 v;
+    __builtin_memcpy(&v, f.px.data() + i, sizeof v);
+    const u8x16 z{};
+    store16(img + i, reinterpret_cast<i16x8>(
+        __builtin_shufflevector(v, z, 0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23)));
+    store16(img + i + 8, reinterpret_cast<i16x8>(
+        __builtin_shufflevector(v, z, 8, 24, 9, 25, 10, 26, 11, 27, 12, 28, 13, 29, 14, 30, 15, 31)));
+  }
   f32x4 mx = splat(0.0f);
   for (int x = 0; x < W; ++x) {
     gx[x] = gy[x] = m2[x] = 0.0f;
     gx[(H - 1) * W + x] = gy[(H - 1) * W + x] = m2[(H - 1) * W + x] = 0.0f;
   }
+  const i16x8 z16{};
   for (int y = 1; y < H - 1; ++y) {
-    const float* a = img + (y - 1) * W;
-    const float* b = img + y * W;
-    const float* c = img + (y + 1) * W;
-    float sp[W + 8], dp[W + 8];  // padded by 4 on both sides
-    store(sp, splat(0.0f));
-    store(dp, splat(0.0f));
-    store(sp + W + 4, splat(0.0f));
-    store(dp + W + 4, splat(0.0f));
-    for (int x = 0; x < W; x += 4) {
-      const f32x4 va = load(a + x), vb = load(b + x), vc = load(c + x);
-      store(sp + 4 + x, va + 2.0f * vb + vc);
-      store(dp + 4 + x, vc - va);
+    const int16_t* a = img + (y - 1) * W;
+    const int16_t* b = img + y * W;
+    const int16_t* c = img + (y + 1) * W;
+    int16_t sp[W + 16], dp[W + 16];  // padded by 8 on both sides
+    store16(sp, z16);
+    store16(dp, z16);
+    store16(sp + W + 8, z16);
+    store16(dp + W + 8, z16);
+    for (int x = 0; x < W; x += 8) {
+      const i16x8 va = load16(a + x), vb = load16(b + x), vc = load16(c + x);
+      store16(sp + 8 + x, va + vb + vb + vc);
+      store16(dp + 8 + x, vc - va);
     }
     float* ox = gx + y * W;
     float* oy = gy + y * W;
     float* om = m2 + y * W;
-    for (int x = 0; x < W; x += 4) {
-      const f32x4 u = load(sp + 5 + x) - load(sp + 3 + x);
-      const f32x4 v = load(dp + 3 + x) + 2.0f * load(dp + 4 + x) + load(dp + 5 + x);
-      store(ox + x, u);
-      store(oy + x, v);
+    for (int x = 0; x < W; x += 8) {
+      const i16x8 u = load16(sp + 9 + x) - load16(sp + 7 + x);
+      const i16x8 d = load16(dp + 8 + x);
+      const i16x8 v = load16(dp + 7 + x) + d + d + load16(dp + 9 + x);
+      widen_i16(u, ox + x);
+      widen_i16(v, oy + x);
     }
     ox[0] = oy[0] = ox[W - 1] = oy[W - 1] = 0.0f;
     for (int x = 0; x < W; x += 4) {
@@ -117,11 +154,11 @@ void phase_edges(const Frame<W, H>& f, float horizon_row, PhaseEdges<W, H>& e) {
   for (int y = 1; y < H - 1; ++y) {
     const float lever = horizon_row - static_cast<float>(y);
     if (lever < kMinLever && lever > -kMinLever) continue;
-    const float lever2 = lever * lever;
-    const float abs_lever = lever < 0.0f ? -lever : lever;
     for (int x = 0; x < W; x += 4) {
       const int i = y * W + x;
       const f32x4 m = load(m2 + i);
+      const i32x4 strong = m >= thr2;
+      if (!any(strong)) continue;  // most groups: no edge pixel, no tensor needed
       const f32x4 jxx = load(hxx + i - W) + load(hxx + i) + load(hxx + i + W);
       const f32x4 jxy = load(hxy + i - W) + load(hxy + i) + load(hxy + i + W);
       const f32x4 jyy = load(hyy + i - W) + load(hyy + i) + load(hyy + i + W);
@@ -130,39 +167,82 @@ void phase_edges(const Frame<W, H>& f, float horizon_row, PhaseEdges<W, H>& e) {
       const f32x4 d2 = dd * dd;
       const i32x4 steep = (dd > zero) & (d2 > cmax2 * r2);  // within 15 deg of vertical
       const i32x4 flat = (dd < zero) & (d2 > cmin2 * r2);   // within 10 deg of horizontal
-      const i32x4 keep = (m >= thr2) & (tr > zero) & (r2 > zero) & ~steep & ~flat;
+      // (tr > 0 follows from strong: tr includes the pixel's own |g|^2 >= 30^2.)
+      const i32x4 keep = strong & (r2 > zero) & ~steep & ~flat;
       if (!any(keep)) continue;
+      // Kept pixels are appended with their raw quantities (the lists double as scratch:
+      // x, lever, Jxx - Jyy, Jxy, |g|^2, r^2, trace); the per-edge stage below turns them
+      // into the edge parameters four edges at a time.
       for (int l = 0; l < 4; ++l) {
         if (!keep[l]) continue;
-        const float r = std::sqrt(r2[l]);
-        const float c2 = dd[l] / r;  // cos 2t, t the gradient angle
-        // Edge direction (ex, ey) = (-sin t, cos t); ey^2 = (1 + c2) / 2; tan t from the
-        // double angle: tan t = sin 2t / (1 + cos 2t) = 2 Jxy / (r + Jxx - Jyy).
-        const float ey2 = 0.5f * (1.0f + c2);
-        const float tan_t = 2.0f * jxy[l] / (r + dd[l]);
-        const float uc = -tan_t * lever;  // the edge line meets the horizon at x + uc
-        const int k = e.n;
-        const float xf = static_cast<float>(x + l);
-        e.x[k] = xf;
-        e.lever2[k] = lever2;
-        e.uc[k] = uc;
-        e.f[k] = ey2 * kInvS02;
-        e.w[k] = std::sqrt(m[l]) * r / tr[l];
-        // Support: ey^2 (u - uc)^2 < s0^2 (u^2 + L^2) is (ey^2 - s0^2) u^2 - 2 ey^2 uc u + ... < 0,
-        // whose discriminant reduces to s0^2 L^2 (1 - s0^2) since ey^2 uc^2 = ex^2 L^2.
-        const float a = ey2 - kS02;
-        if (a > 1e-6f) {
-          const float mid = ey2 * uc / a, half = abs_lever * kS0C0 / a;
-          e.lo[k] = xf + mid - half;
-          e.hi[k] = xf + mid + half;
-        } else {
-          e.lo[k] = -kUnbounded;
-          e.hi[k] = kUnbounded;
-        }
-        e.total += e.w[k];
-        ++e.n;
+        const int k = e.n++;
+        e.x[k] = static_cast<float>(x + l);
+        e.lever2[k] = lever;
+        e.uc[k] = dd[l];
+        e.f[k] = jxy[l];
+        e.w[k] = m[l];
+        e.lo[k] = r2[l];
+        e.hi[k] = tr[l];
       }
     }
+  }
+  // Pad to a whole group of four with a harmless pixel (finite results), then compute the
+  // parameters of every edge in float lanes. Same operations, same order as one edge at a
+  // time: the parameters are bit for bit those of the scalar formulas.
+  const int n4 = (e.n + 3) & ~3;
+  for (int k = e.n; k < n4; ++k) {
+    e.x[k] = 0.0f; e.lever2[k] = 2.0f; e.uc[k] = 1.0f; e.f[k] = 0.0f;
+    e.w[k] = 1.0f; e.lo[k] = 1.0f; e.hi[k] = 1.0f;
+  }
+  const i32x4 unbounded_lo = reinterpret_cast<i32x4>(splat(-kUnbounded));
+  const i32x4 unbounded_hi = reinterpret_cast<i32x4>(splat(kUnbounded));
+  for (int k = 0; k < n4; k += 4) {
+    const f32x4 xf = load(&e.x[k]), lever = load(&e.lever2[k]), dd = load(&e.uc[k]);
+    const f32x4 jxy = load(&e.f[k]), m = load(&e.w[k]), r2 = load(&e.lo[k]), tr = load(&e.hi[k]);
+    const f32x4 r = sqrt4(r2);
+    const f32x4 c2 = dd / r;  // cos 2t, t the gradient angle
+    // Edge direction (ex, ey) = (-sin t, cos t); ey^2 = (1 + c2) / 2; tan t from the
+    // double angle: tan t = sin 2t / (1 + cos 2t) = 2 Jxy / (r + Jxx - Jyy).
+    const f32x4 ey2 = 0.5f * (1.0f + c2);
+    const f32x4 tan_t = 2.0f * jxy / (r + dd);
+    const f32x4 uc = -tan_t * lever;  // the edge line meets the horizon at x + uc
+    const f32x4 w = sqrt4(m) * r / tr;
+    // Support: ey^2 (u - uc)^2 < s0^2 (u^2 + L^2) is (ey^2 - s0^2) u^2 - 2 ey^2 uc u + ... < 0,
+    // whose discriminant reduces to s0^2 L^2 (1 - s0^2) since ey^2 uc^2 = ex^2 L^2.
+    const f32x4 a = ey2 - kS02;
+    const f32x4 abs_lever = reinterpret_cast<f32x4>(reinterpret_cast<i32x4>(lever) & 0x7fffffff);
+    const f32x4 mid = ey2 * uc / a, half = abs_lever * kS0C0 / a;
+    const i32x4 bounded = a > splat(1e-6f);
+    const i32x4 lo = reinterpret_cast<i32x4>(xf + mid - half), hi = reinterpret_cast<i32x4>(xf + mid + half);
+    store(&e.lever2[k], lever * lever);
+    store(&e.uc[k], uc);
+    store(&e.f[k], ey2 * kInvS02);
+    store(&e.w[k], w);
+    const f32x4 lo_f = reinterpret_cast<f32x4>((lo & bounded) | (unbounded_lo & ~bounded));
+    const f32x4 hi_f = reinterpret_cast<f32x4>((hi & bounded) | (unbounded_hi & ~bounded));
+    store(&e.lo[k], lo_f);
+    store(&e.hi[k], hi_f);
+    // The whole columns of the support inside the frame: c0 = ceil(max(lo, 0)) (at most W),
+    // c1 = floor(min(hi, W - 1)), -1 when hi < 0; c1 < c0 when the support misses the frame.
+    f32x4 lc = lo_f > splat(0.0f) ? lo_f : splat(0.0f);
+    lc = lc < splat(static_cast<float>(W)) ? lc : splat(static_cast<float>(W));
+    const i32x4 t0 = __builtin_convertvector(lc, i32x4);
+    const i32x4 c0 = t0 - (__builtin_convertvector(t0, f32x4) < lc);
+    const f32x4 hc = hi_f < splat(static_cast<float>(W - 1)) ? hi_f : splat(static_cast<float>(W - 1));
+    const i32x4 neg = hc < splat(0.0f);
+    const i32x4 c1 = (__builtin_convertvector(hc, i32x4) & ~neg) | neg;  // neg lanes are -1
+    using i16x4 = int16_t __attribute__((vector_size(8)));
+    const i16x4 c0s = __builtin_convertvector(c0, i16x4), c1s = __builtin_convertvector(c1, i16x4);
+    __builtin_memcpy(&e.c0[k], &c0s, sizeof c0s);
+    __builtin_memcpy(&e.c1[k], &c1s, sizeof c1s);
+  }
+  for (int k = 0; k < e.n; ++k) e.total += e.w[k];  // in list order, as before
+  for (int k = e.n; k < n4; ++k) {  // the pad: no weight, empty support
+    e.w[k] = 0.0f;
+    e.lo[k] = kUnbounded;
+    e.hi[k] = -kUnbounded;
+    e.c0[k] = 0;
+    e.c1[k] = -1;
   }
 }
 
@@ -198,31 +278,32 @@ inline simd::f32x4 vote4(const PhaseEdges<W, H>& e, int k, simd::f32x4 xv) {
 template <int W, int H>
 void phase_profile(const PhaseEdges<W, H>& e, std::array<float, W>& out) {
   using namespace simd;
-  constexpr int NV = W / 4;
-  f32x4 acc[NV];
-  for (int j = 0; j < NV; ++j) acc[j] = splat(0.0f);
+  // Lanes are four consecutive columns starting at the first whole column of the edge's
+  // support, [c0, c1] (most supports are 8-16 columns wide; grouping edges instead would
+  // visit the union of four supports). The last window may run past the support (votes of
+  // zero) and past the frame (into the pad).
+  float acc[W + 4] = {};
   const f32x4 lane = {0.0f, 1.0f, 2.0f, 3.0f};
   for (int k = 0; k < e.n; ++k) {
-    // The groups of four columns that meet the support [lo, hi].
-    const float lo = e.lo[k], hi = e.hi[k];
-    if (hi < 0.0f || lo > static_cast<float>(W - 1)) continue;
-    const int j0 = lo <= 0.0f ? 0 : static_cast<int>(lo) / 4;
-    const int j1 = hi >= static_cast<float>(W - 1) ? NV - 1 : static_cast<int>(hi) / 4;
-    const f32x4 w = splat(e.w[k]), x = splat(e.x[k]), uc = splat(e.uc[k]);
-    const f32x4 fk = splat(e.f[k]), l2 = splat(e.lever2[k]), one = splat(1.0f);
-    for (int j = j0; j <= j1; ++j) {
-      const f32x4 u = splat(static_cast<float>(4 * j)) + lane - x, du = u - uc;
-      acc[j] += w * positive_part(one - fk * du * du / (u * u + l2));
+    const int c0 = e.c0[k], c1 = e.c1[k];
+    if (c1 < c0) continue;
+    const f32x4 w = splat(e.w[k]), uc = splat(e.uc[k]);
+    const f32x4 fk = splat(e.f[k]), l2 = splat(e.lever2[k]);
+    f32x4 u = splat(static_cast<float>(c0) - e.x[k]) + lane;
+    for (int c = c0; c <= c1; c += 4) {
+      const f32x4 du = u - uc;
+      store(acc + c, load(acc + c) + w * positive_part(1.0f - fk * du * du / (u * u + l2)));
+      u += 4.0f;
     }
   }
-  for (int j = 0; j < NV; ++j) store(out.data() + 4 * j, acc[j]);
+  for (int c = 0; c < W; ++c) out[c] = acc[c];
 }
 
 template <int W, int H>
 ColumnEstimate measure_phase(const Frame<W, H>& f, const FrameStats& st, float horizon_row) {
   ColumnEstimate est;
   if (!informative(st)) return est;
-  static_assert(sizeof(PhaseEdges<W, H>) < 7 * 4 * 64 * 48 + 64, "edge list stays on the stack");
+  static_assert(sizeof(PhaseEdges<W, H>) < (7 * 4 + 2 * 2) * 64 * 48 + 64, "edge list stays on the stack");
   PhaseEdges<W, H> e;
   phase_edges<W, H>(f, horizon_row, e);
   if (e.n < 3 || !(e.total > 0.0f)) return est;
@@ -236,24 +317,26 @@ ColumnEstimate measure_phase(const Frame<W, H>& f, const FrameStats& st, float h
   constexpr int kFine = 9;
   constexpr int kFineHalf = kFine / 2;  // points either side of the coarse column
   constexpr float kStep = 0.125f;
-  std::array<float, 12> fs{};  // kFine points in three lanes of four (the last three unused)
+  // The middle point is the coarse column itself: prof[best] is that sum already (the same
+  // votes of the same edges in the same order; the other edges add exact zeros).
+  std::array<float, kFine> fs{};
   {
     using namespace simd;
-    const float base0 = static_cast<float>(best) - kStep * static_cast<float>(kFineHalf);
-    const f32x4 x0 = splat(base0) + f32x4{0.0f, 1.0f, 2.0f, 3.0f} * kStep;
-    const f32x4 x1 = x0 + 4.0f * kStep, x2 = x1 + 4.0f * kStep;
-    f32x4 a0 = splat(0.0f), a1 = a0, a2 = a0;
+    const f32x4 q = f32x4{1.0f, 2.0f, 3.0f, 4.0f} * kStep;
+    const f32x4 xl = splat(static_cast<float>(best)) - q, xr = splat(static_cast<float>(best)) + q;
+    f32x4 al = splat(0.0f), ar = al;
     const float lo = static_cast<float>(best) - 0.5f, hi = static_cast<float>(best) + 0.5f;
     for (int k = 0; k < e.n; ++k) {
       if (e.hi[k] < lo || e.lo[k] > hi) continue;
       const f32x4 w = splat(e.w[k]);
-      a0 += w * vote4(e, k, x0);
-      a1 += w * vote4(e, k, x1);
-      a2 += w * vote4(e, k, x2);
+      al += w * vote4(e, k, xl);
+      ar += w * vote4(e, k, xr);
     }
-    store(fs.data(), a0);
-    store(fs.data() + 4, a1);
-    store(fs.data() + 8, a2);
+    for (int j = 0; j < kFineHalf; ++j) {
+      fs[kFineHalf - 1 - j] = al[j];
+      fs[kFineHalf + 1 + j] = ar[j];
+    }
+    fs[kFineHalf] = prof[best];
   }
   const float base = static_cast<float>(best);
   int fb = 0;

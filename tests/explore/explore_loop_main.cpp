@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Tuning tool (not a test): explore_loop [WORLD.toml|builtin] [minutes] [seed] [-v] [-lat]
+// Tuning tool (not a test): explore_loop [WORLD.toml|builtin] [minutes] [seed] [-v] [-lat] [-real]
+//   [-trace FILE] [explorer_field=value ...] [ttc_by_travel=0|1 (perception, with -real)]
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -26,8 +27,9 @@ bool set_field(lrnav::explore::ExplorerConfig& c, const char* kv) {
   F(side_edge_step_m) F(side_open_drop_bits) F(open_fraction) F(open_min_gain_bits) F(slow_zone_m)
   F(min_speed_frac) F(align_heading_deg) F(back_off_m) F(side_probe_min_end_m) F(side_probe_first_m)
   F(invalid_recover_s) F(approach_speed_mps) F(end_check_m) F(end_wall_tol_m)
+  F(open_ahead_drop_bits) F(false_end_skip_m) F(open_ahead_ref_m) F(side_memory_radius_m)
   I(lateral_confirm) I(lateral_resync_frames) I(close_confirm_frames) I(heading_resync_frames)
-  I(end_confirm_frames)
+  I(end_confirm_frames) I(open_ahead_frames)
 #undef F
 #undef I
   if (k == "scan_snap_to_axes") { c.scan_snap_to_axes = i != 0; return true; }
@@ -45,6 +47,10 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "-lat") == 0) { o.lateral = true; continue; }
     if (std::strcmp(argv[i], "-real") == 0) { o.truth_perception = false; continue; }
     if (std::strcmp(argv[i], "-trace") == 0 && i + 1 < argc) { o.trace_csv = argv[++i]; continue; }
+    if (std::strncmp(argv[i], "ttc_by_travel=", 14) == 0) {
+      o.perception.ttc_by_travel = std::atoi(argv[i] + 14) != 0;
+      continue;
+    }
     if (std::strchr(argv[i], '=') != nullptr) {
       if (!set_field(o.controller.explorer, argv[i])) { std::fprintf(stderr, "unknown field: %s\n", argv[i]); return 2; }
       continue;
