@@ -143,6 +143,7 @@ Status validate(const ExplorerConfig& c, const char** why) {
   else if (!in(c.blocked_memory_s, 0.0f, 3600.0f)) w = "blocked_memory_s must be 0..3600";
   else if (!in(c.blocked_radius_m, 0.1f, 10.0f)) w = "blocked_radius_m must be 0.1..10";
   else if (!in(c.blocked_retry_s, 0.1f, 600.0f)) w = "blocked_retry_s must be 0.1..600";
+  else if (!in(c.blocked_seen_wall_m, 0.0f, 5.0f)) w = "blocked_seen_wall_m must be 0..5";
   else if (!in(c.startup_timeout_s, 0.1f, 600.0f)) w = "startup_timeout_s must be 0.1..600";
   else if (c.startup_valid_frames < 1 || c.startup_valid_frames > 1000) w = "startup_valid_frames must be 1..1000";
   if (why != nullptr) *why = w != nullptr ? w : "";
@@ -853,17 +854,38 @@ bool Explorer::on_path_blocked(const Input& in, int64_t t) {
                         (state_ == State::side_advance && (advance_phase_ == 0 || advance_phase_ == 2 ||
                                                            advance_phase_ == 3));
   const bool reversing = state_ == State::back_off;
-  if (!in.path_blocked && !forward) return false;  // a remembered place matters only ahead
+  // A remembered place matters only ahead; a back-off the layer stops (something behind) ends
+  // at once: its purpose, room, is not to be had.
+  if (!in.path_blocked && !forward && !(reversing && in.path_stopped)) return false;
   if (!forward && !rotating && !reversing) return false;
   blocked_react_us_ = t;
   ++stats_.blocked;
-  if (forward) {
+  if (forward && (in.path_blocked || in.path_stopped)) {  // a stop of the layer, not a remembered place
     const double ahead = 0.6;  // the obstacle: about the stop distance beyond the footprint's front
     BlockedPlace& b = blocked_at_[static_cast<size_t>(blocked_next_)];
     b.x = in.odom.x_m + ahead * std::cos(in.odom.theta_rad);
     b.y = in.odom.y_m + ahead * std::sin(in.odom.theta_rad);
     b.t_us = t;
     blocked_next_ = (blocked_next_ + 1) % kBlockedPlaces;
+  }
+  if (state_ == State::side_advance) {
+    // The side advance creeps along the axis to an opening's centre: the blocked place
+    // bounds the opening. Searching its far edge (phase 1): the search ends here, and the
+    // robot drives (back) to the centre of what it found open; driving to the centre (phase
+    // 4): the centre is out of reach, the robot turns into the opening where it is.
+    if (advance_phase_ == 1) {
+      const double dx = in.odom.x_m - back_x_, dy = in.odom.y_m - back_y_;
+      s_along_ += std::sqrt(dx * dx + dy * dy);
+      const double near = -0.5 * static_cast<double>(cfg_.side_probe_interval_m);
+      centre_s_ = 0.5 * (near + s_along_);
+      centre_known_ = true;
+      back_x_ = in.odom.x_m;
+      back_y_ = in.odom.y_m;
+      advance_phase_ = 4;
+    } else {
+      start_turn(State::turn, advance_sign_ * kPi / 2.0 + (axis_goal_ - turned_), Reason::path_blocked, t);
+    }
+    return true;
   }
   if (reversing) {  // the rear is blocked as well: go on without the back-off
     const uint8_t was = blocked_back_;
@@ -894,17 +916,32 @@ bool Explorer::on_path_blocked(const Input& in, int64_t t) {
 
 // Following towards a place found blocked within blocked_memory_s: within blocked_radius_m
 // and less than 35 degrees off the heading.
-bool Explorer::heading_into_blocked_place(const Input& in, int64_t t) const {
-  if (state_ != State::follow && state_ != State::approach) return false;
-  for (const BlockedPlace& b : blocked_at_) {
+int Explorer::blocked_place_ahead(const Input& in, int64_t t) const {
+  if (state_ != State::follow && state_ != State::approach) return -1;
+  for (int i = 0; i < kBlockedPlaces; ++i) {
+    const BlockedPlace& b = blocked_at_[static_cast<size_t>(i)];
     if (b.t_us < 0 || static_cast<float>(static_cast<double>(t - b.t_us) * 1e-6) > cfg_.blocked_memory_s) continue;
     const double dx = b.x - in.odom.x_m, dy = b.y - in.odom.y_m;
     const double d = std::sqrt(dx * dx + dy * dy);
     if (d > static_cast<double>(cfg_.blocked_radius_m) || d < 1e-6) continue;
+    // The end the explorer sees lies at or before the place (from the camera, 0.15 m ahead
+    // of the centre): the place is that wall, which following and the approach handle.
+    const Percept& p = in.percept;
+    if (p.valid && p.distance_valid && static_cast<double>(p.distance_m) + 0.15 <= d + 0.3) continue;
     const double cosb = (dx * std::cos(in.odom.theta_rad) + dy * std::sin(in.odom.theta_rad)) / d;
-    if (cosb > 0.819) return true;  // cos 35 deg
+    if (cosb > 0.819) return i;  // cos 35 deg
   }
-  return false;
+  return -1;
+}
+
+// A protective stop now, driving forward, with the end seen within blocked_seen_wall_m: the
+// layer stopped the robot at the wall the explorer sees.
+bool Explorer::stopped_at_seen_wall(const Input& in) const {
+  if (!in.path_stopped || cfg_.blocked_seen_wall_m <= 0.0f) return false;
+  const bool forward = state_ == State::follow || state_ == State::approach ||
+                       (state_ == State::side_advance && (advance_phase_ == 1 || advance_phase_ == 4));
+  const Percept& p = in.percept;
+  return forward && p.valid && p.distance_valid && p.distance_m <= cfg_.blocked_seen_wall_m;
 }
 
 Command Explorer::step(const Input& in) {
@@ -923,7 +960,12 @@ Command Explorer::step(const Input& in) {
   Command c{};
   // The safety layer has held a protective stop too long (its bounded wait for something
   // that moves is over), or the robot follows towards a place found blocked a short while ago.
-  if ((in.path_blocked || heading_into_blocked_place(in, t)) && on_path_blocked(in, t)) {
+  // A remembered place is used once: a robot between two of them (a person ahead, a wall
+  // behind) would otherwise turn back and forth between them without end.
+  const int place = blocked_place_ahead(in, t);
+  if ((in.path_blocked || stopped_at_seen_wall(in) || (state_ == State::back_off && in.path_stopped) || place >= 0) &&
+      on_path_blocked(in, t)) {
+    if (place >= 0 && !in.path_blocked && !in.path_stopped) blocked_at_[static_cast<size_t>(place)].t_us = -1;
     c = {};
   }
   switch (state_) {

@@ -101,6 +101,7 @@ struct Input {
   bool base_stalled = false;   // stall or bumper bits from the base
   bool motion_inhibited = false;  // the watchdog holds the base: no stall detection
   bool path_blocked = false;      // the safety layer has held a protective stop too long
+  bool path_stopped = false;      // the safety layer stops or holds the robot now
 };
 
 struct Command {
@@ -231,6 +232,10 @@ struct ExplorerConfig {
   float blocked_memory_s = 60.0f;
   float blocked_radius_m = 1.2f;
   float blocked_retry_s = 5.0f;       // at most one reaction per this long
+  // A protective stop (Input::path_stopped) while driving forward with the end seen this
+  // close (perceived distance, from the camera) is that wall: the reaction to a blocked path
+  // follows at once, without the layer's wait for something that moves. 0 = off.
+  float blocked_seen_wall_m = 0.85f;
   float startup_timeout_s = 3.0f;
   int startup_valid_frames = 5;
   // Optional junction classifier.
@@ -376,7 +381,8 @@ class Explorer {
   int64_t blocked_react_us_ = -1;  // last reaction
   uint8_t blocked_back_ = 0;       // back_off for a blocked path: 1 forward was blocked, 2 a rotation
   bool on_path_blocked(const Input& in, int64_t t);
-  [[nodiscard]] bool heading_into_blocked_place(const Input& in, int64_t t) const;
+  [[nodiscard]] int blocked_place_ahead(const Input& in, int64_t t) const;  // index or -1
+  [[nodiscard]] bool stopped_at_seen_wall(const Input& in) const;
   float h_corridor_ = 0.0f;    // max entropy seen facing down the current corridor
   float h_wall_ = 0.0f;        // entropy facing the end wall at the stop
   bool has_corridor_h_ = false;

@@ -246,8 +246,9 @@ void Controller::run_explorer(int64_t now_us) {
   in.base_stalled = (tel_.faults & fault_base_stall) != 0;
   // A protective stop is no stall: the explorer waits for path_blocked (the layer's bounded
   // wait for something that moves to pass) instead of backing off after stall_time_s.
-  in.motion_inhibited = !tel_.motion_allowed || tel_.safety.action == SafetyAction::stop ||
-                        tel_.safety.action == SafetyAction::hold;
+  const bool layer_stops = tel_.safety.action == SafetyAction::stop || tel_.safety.action == SafetyAction::hold;
+  in.motion_inhibited = !tel_.motion_allowed || layer_stops;
+  in.path_stopped = layer_stops && tel_.safety.reason != SafetyReason::starting;
   in.path_blocked = tel_.path_blocked;
   tel_.explorer_cmd = explorer_.step(in);
   explore::Transition tr;

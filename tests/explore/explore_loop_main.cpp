@@ -28,12 +28,32 @@ bool set_field(lrnav::explore::ExplorerConfig& c, const char* kv) {
   F(min_speed_frac) F(align_heading_deg) F(back_off_m) F(side_probe_min_end_m) F(side_probe_first_m)
   F(invalid_recover_s) F(approach_speed_mps) F(end_check_m) F(end_wall_tol_m)
   F(open_ahead_drop_bits) F(false_end_skip_m) F(open_ahead_ref_m) F(side_memory_radius_m)
+  F(blocked_back_off_m) F(blocked_memory_s) F(blocked_radius_m) F(blocked_retry_s) F(blocked_seen_wall_m)
   I(lateral_confirm) I(lateral_resync_frames) I(close_confirm_frames) I(heading_resync_frames)
   I(end_confirm_frames) I(open_ahead_frames)
 #undef F
 #undef I
   if (k == "scan_snap_to_axes") { c.scan_snap_to_axes = i != 0; return true; }
   if (k == "fuse_odometry") { c.fuse_odometry = i != 0; return true; }
+  return false;
+}
+
+// safety.key=value overrides of the protective layer (times in microseconds).
+bool set_safety(lrnav::SafetyConfig& c, const char* kv) {
+  if (std::strncmp(kv, "safety.", 7) != 0) return false;
+  kv += 7;
+  const char* eq = std::strchr(kv, '=');
+  if (eq == nullptr) return false;
+  const std::string k(kv, static_cast<size_t>(eq - kv));
+  const double v = std::atof(eq + 1);
+  const float f = static_cast<float>(v);
+  const auto i = static_cast<int64_t>(v);
+#define F(name) if (k == #name) { c.name = f; return true; }
+#define I(name) if (k == #name) { c.name = i; return true; }
+  F(stop_distance_m) F(slow_distance_m) F(turn_margin_m) F(lookahead_m) F(carve_tolerance_m)
+  I(sonar_memory_us) I(clear_hold_us) I(blocked_after_us)
+#undef F
+#undef I
   return false;
 }
 }  // namespace
@@ -51,6 +71,10 @@ int main(int argc, char** argv) {
       o.perception.ttc_by_travel = std::atoi(argv[i] + 14) != 0;
       continue;
     }
+    if (std::strncmp(argv[i], "safety.", 7) == 0) {
+      if (!set_safety(o.controller.safety, argv[i])) { std::fprintf(stderr, "unknown field: %s\n", argv[i]); return 2; }
+      continue;
+    }
     if (std::strchr(argv[i], '=') != nullptr) {
       if (!set_field(o.controller.explorer, argv[i])) { std::fprintf(stderr, "unknown field: %s\n", argv[i]); return 2; }
       continue;
@@ -65,9 +89,9 @@ int main(int argc, char** argv) {
   }
   const auto r = lrnav::test::run_loop(w, o);
   if (!r.error.empty()) { std::fprintf(stderr, "%s\n", r.error.c_str()); return 2; }
-  std::printf("%s: %.1f min coverage=%.3f min_clear=%.3f dist=%.1f coll=%u corridors=%d/%d ends=%u turns=%u dead=%u rec=%u scans=%u gated=%u\n",
+  std::printf("%s: %.1f min coverage=%.3f min_clear=%.3f dist=%.1f coll=%u corridors=%d/%d ends=%u turns=%u dead=%u rec=%u scans=%u gated=%u stops=%u blocked=%u\n",
               w.name.c_str(), r.sim_s / 60.0, r.coverage, r.min_clearance_m, r.distance_m, r.collisions,
-              r.corridors_visited, r.corridors, r.ends, r.turns, r.dead_ends, r.recoveries, r.scans, r.gated_ticks);
+              r.corridors_visited, r.corridors, r.ends, r.turns, r.dead_ends, r.recoveries, r.scans, r.gated_ticks, r.protective_stops, r.blocked);
   std::printf("%s", r.events.c_str());
   return 0;
 }

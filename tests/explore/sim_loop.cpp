@@ -183,6 +183,8 @@ LoopResult run_loop(const sim::World& world, const LoopOptions& opt) {
   res.recoveries = st.recoveries;
   res.scans = st.scans;
   res.transitions = st.transitions;
+  res.protective_stops = ctl.safety().protective_stops();
+  res.blocked = st.blocked;
   return res;
 }
 

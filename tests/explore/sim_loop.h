@@ -61,6 +61,8 @@ struct LoopResult {
   int corridors = 0;
   uint32_t ends = 0, turns = 0, dead_ends = 0, recoveries = 0, scans = 0, gated_ticks = 0;
   uint32_t transitions = 0;
+  uint32_t protective_stops = 0;   // the safety layer's
+  uint32_t blocked = 0;            // the explorer's reactions to a blocked path
   std::string error;               // set when the loop could not start
   std::string events;              // collisions and near misses: time, pose, state
 };

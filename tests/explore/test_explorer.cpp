@@ -39,6 +39,7 @@ struct Harness {
   bool stalled = false;
   bool inhibited = false;
   bool blocked = false;   // the safety layer's lasting protective stop
+  bool stopped = false;   // the safety layer stops the robot now
   bool rotates = true;    // the base obeys w
   bool translates = true; // the base obeys v
   Command cmd;
@@ -69,6 +70,7 @@ struct Harness {
     in.base_stalled = stalled;
     in.motion_inhibited = inhibited;
     in.path_blocked = blocked;
+    in.path_stopped = stopped;
     cmd = ex.step(in);
     const double s = static_cast<double>(dt) * 1e-6;
     odom.v_mps = translates ? cmd.v_mps : 0.0f;
@@ -724,6 +726,81 @@ TEST(Explorer, SideProbeTakesAnOpeningAtItsCentreOrGoesOn) {
   }
   EXPECT_GT(turned, 0);
   EXPECT_GT(straight, 0);
+}
+
+// The layer stops the edge search of a side advance at the end wall it sees: the search ends
+// there at once (no wait for path_blocked, no back-off), the robot drives back to the centre of
+// what it found open and turns into the opening.
+TEST(Explorer, AStopAtTheSeenWallEndsTheSideAdvanceAtOnce) {
+  bool done = false;
+  for (uint32_t seed = 1; seed <= 8 && !done; ++seed) {
+    ExplorerConfig c;
+    c.seed = seed;
+    Harness h(c);
+    opening_scene(h);
+    h.to_follow();
+    for (int i = 0; i < 3000 && h.odom.x_m < 6.0 && h.ex.state() != State::side_advance; ++i) h.step();
+    if (h.ex.state() != State::side_advance) continue;  // this seed went straight on
+    // Creeping along the axis (the edge search's first step).
+    for (int i = 0; i < 600 && !(h.ex.state() == State::side_advance && h.cmd.v_mps > 0.05f); ++i) h.step();
+    ASSERT_EQ(h.ex.state(), State::side_advance);
+    ASSERT_GT(h.cmd.v_mps, 0.05f);
+    done = true;
+    const auto scene = h.script;
+    h.script = [scene](Harness& hh) {
+      scene(hh);
+      if (std::fabs(wrap_pi(hh.odom.theta_rad)) < 30.0 * kDeg) hh.p.distance_m = 0.5f;  // the end wall
+    };
+    const double x_stop = h.odom.x_m;
+    h.translates = false;
+    h.stopped = true;  // the layer stops the robot at that wall
+    h.step();
+    EXPECT_EQ(h.ex.stats().blocked, 1u) << "reacts at once";
+    h.run(0.5);
+    h.stopped = false;
+    h.translates = true;
+    ASSERT_TRUE(h.run_until(State::turn, 20.0));
+    EXPECT_TRUE(h.saw(State::side_advance, State::turn, Reason::at_opening_centre));
+    EXPECT_FALSE(h.saw(State::side_advance, State::back_off, Reason::path_blocked));
+    EXPECT_LT(h.odom.x_m, x_stop) << "back towards the centre of the open part";
+    ASSERT_TRUE(h.run_until(State::follow, 10.0));
+    EXPECT_NEAR(h.odom.theta_rad, kPi / 2, 6.0 * kDeg);
+    EXPECT_EQ(h.ex.stats().blocked, 1u);
+  }
+  EXPECT_TRUE(done) << "no seed took the opening";
+}
+
+// A stop with the end seen far away may be a person: the explorer waits for path_blocked.
+TEST(Explorer, AStopWithTheEndFarAwayWaitsForTheLayer) {
+  Harness h;
+  h.to_follow();
+  h.stopped = true;
+  h.translates = false;
+  h.inhibited = true;
+  h.run(5.0);
+  EXPECT_EQ(h.ex.state(), State::follow);
+  EXPECT_EQ(h.ex.stats().blocked, 0u);
+  h.blocked = true;
+  h.step();
+  EXPECT_EQ(h.ex.state(), State::back_off);
+  EXPECT_EQ(h.ex.stats().blocked, 1u);
+}
+
+// A stop while following with the end wall seen within blocked_seen_wall_m: that wall.
+TEST(Explorer, AStopAtTheSeenWallWhileFollowingIsAnEndAtOnce) {
+  ExplorerConfig c;
+  c.stop_distance_m = 0.5f;  // the explorer's own end detection would stop later than the layer
+  c.turn_distance_m = 0.4f;
+  c.too_close_m = 0.3f;
+  Harness h(c);
+  h.to_follow();
+  h.p = Harness::corridor(0.8f);
+  h.stopped = true;
+  h.translates = false;
+  h.inhibited = true;
+  h.step();
+  EXPECT_EQ(h.ex.state(), State::back_off);
+  EXPECT_EQ(h.ex.stats().blocked, 1u);
 }
 
 // --- recovery: scan for the corridor --------------------------------------------------------
