@@ -134,13 +134,22 @@ void Obstacles::locate(Walker& w, double s, double& x, double& z) {
 
 void Obstacles::advance(double dt_s, const Footprint& robot) {
   for (Walker& w : people_) {
-    const double s = w.s + w.spec.speed_mps * dt_s;
+    const double s = w.s + w.dir * w.spec.speed_mps * dt_s;
     double x, z;
     locate(w, s, x, z);
     const double now = circle_clearance(robot, w.x, w.z, w.spec.radius_m);
     const double next = circle_clearance(robot, x, z, w.spec.radius_m);
-    if (next < kPersonalDistanceM && next <= now) continue;  // wait for the robot
-    w.s = std::fmod(s, w.length);
+    if (next < kPersonalDistanceM && next <= now) {  // wait for the robot
+      w.waited_s += dt_s;
+      if (w.waited_s >= kPatienceS) {  // it does not move: go back the way they came
+        w.dir = -w.dir;
+        w.waited_s = 0.0;
+      }
+      continue;
+    }
+    w.waited_s = 0.0;
+    w.s = w.length > 0.0 ? std::fmod(s, w.length) : 0.0;
+    if (w.s < 0.0) w.s += w.length;
     w.x = x;
     w.z = z;
   }

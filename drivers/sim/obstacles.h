@@ -42,6 +42,9 @@ class Obstacles {
   void person_position(int i, double& x, double& z) const;
 
   static constexpr double kPersonalDistanceM = 0.30;
+  // A person who has waited this long for the robot turns back along their path (a robot
+  // parked in their way, a dead-end room: people do not wait for ever).
+  static constexpr double kPatienceS = 30.0;
   static constexpr double kNone = 1e9;
 
  private:
@@ -50,6 +53,8 @@ class Obstacles {
     double length = 0.0;   // of the closed path
     double s = 0.0;        // distance walked along it (mod length)
     double x = 0.0, z = 0.0;
+    double dir = 1.0;      // +1 along the path, -1 back (after waiting kPatienceS)
+    double waited_s = 0.0; // waiting for the robot without a break
   };
   static void locate(Walker& w, double s, double& x, double& z);
   std::vector<Box> boxes_;

@@ -60,7 +60,7 @@ struct PathPoint {
 
 // A person: a cylinder of radius 0.25 m (1.70 m tall) walking the closed polyline `path`
 // (last point back to the first) at `speed`; a person waits while the next step would come
-// closer than 0.3 m to the robot, as people do.
+// closer than 0.3 m to the robot, as people do, and after 30 s of waiting turns back.
 struct Person {
   std::vector<PathPoint> path;
   double speed_mps = 1.0;

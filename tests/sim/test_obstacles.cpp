@@ -82,6 +82,17 @@ TEST(Obstacles, PeopleWalkTheClosedPathAndWaitForTheRobot) {
   o.person_position(0, x, z);
   EXPECT_GT(o.clearance(robot), Obstacles::kPersonalDistanceM - 0.02);
   EXPECT_LT(o.clearance(robot), Obstacles::kPersonalDistanceM + 0.02);
+  // Still in the way after kPatienceS: the person turns back and walks away.
+  int steps = 0;
+  while (o.clearance(robot) < Obstacles::kPersonalDistanceM + 0.5 && steps < static_cast<int>(Obstacles::kPatienceS * 100.0) + 200) {
+    o.advance(0.01, robot);
+    ++steps;
+  }
+  EXPECT_GT(steps, 500) << "waits a while first";
+  EXPECT_LT(steps, static_cast<int>(Obstacles::kPatienceS * 100.0) + 60);
+  double x2, z2;
+  o.person_position(0, x2, z2);
+  EXPECT_GT(z2, z + 0.45) << "back the way they came";
 }
 
 TEST(SimSonar, RangesFollowTheRingGeometryAndTheCone) {
