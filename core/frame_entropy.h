@@ -84,7 +84,54 @@ constexpr float frame_entropy_bits(const Frame<W, H>& f) {
 // sum lane by lane and every pixel's bin, then the histogram counts the bins. Same results
 // as frame_stats() and frame_histogram().
 template <int W, int H>
+using FrameBins = std::array<uint8_t, static_cast<size_t>(W * H)>;
+
+// The per-pixel pass of frame_stats_histogram() alone: the statistics and every pixel's bin.
+template <int W, int H>
+constexpr void frame_stats_bins(const Frame<W, H>& f, FrameStats& st, FrameBins<W, H>& bin);
+
+// The histogram of the rows y0, y0 + step, ... of a frame's bins (four partial histograms,
+// as histogram_of_bins).
+template <int W, int H>
+constexpr FrameHistogram histogram_of_rows(const FrameBins<W, H>& bin, int y0, int step) {
+  static_assert(W % 4 == 0, "rows are counted four pixels at a time");
+  std::array<std::array<uint16_t, kFrameBins>, 4> part{};
+  int rows = 0;
+  for (int y = y0; y < H; y += step, ++rows) {
+    const uint8_t* b = bin.data() + y * W;
+#pragma GCC unroll 8
+    for (int x = 0; x < W; x += 4) {
+      ++part[0][b[x]];
+      ++part[1][b[x + 1]];
+      ++part[2][b[x + 2]];
+      ++part[3][b[x + 3]];
+    }
+  }
+  FrameHistogram h;
+  for (size_t b = 0; b < static_cast<size_t>(kFrameBins); ++b)
+    h.count[b] = static_cast<uint16_t>(part[0][b] + part[1][b] + part[2][b] + part[3][b]);
+  h.total = static_cast<uint16_t>(rows * W);
+  return h;
+}
+
+// The histogram of the pixels of both (a frame's rows split in two sets).
+constexpr FrameHistogram histogram_sum(const FrameHistogram& a, const FrameHistogram& b) {
+  FrameHistogram h;
+  for (size_t k = 0; k < static_cast<size_t>(kFrameBins); ++k)
+    h.count[k] = static_cast<uint16_t>(a.count[k] + b.count[k]);
+  h.total = static_cast<uint16_t>(a.total + b.total);
+  return h;
+}
+
+template <int W, int H>
 constexpr void frame_stats_histogram(const Frame<W, H>& f, FrameStats& st, FrameHistogram& h) {
+  FrameBins<W, H> bin;  // every entry written before it is read
+  frame_stats_bins(f, st, bin);
+  h = detail::histogram_of_bins(bin);
+}
+
+template <int W, int H>
+constexpr void frame_stats_bins(const Frame<W, H>& f, FrameStats& st, FrameBins<W, H>& bin) {
   using u8x16 = uint8_t __attribute__((vector_size(16)));
   using u16x8 = uint16_t __attribute__((vector_size(16)));
   constexpr size_t kLanes = 16;
@@ -95,7 +142,6 @@ constexpr void frame_stats_histogram(const Frame<W, H>& f, FrameStats& st, Frame
   u8x16 lo = {}, hi = {};
   lo = lo - 1;  // 255
   u16x8 even = {}, odd = {};
-  std::array<uint8_t, static_cast<size_t>(W * H)> bin;  // every entry written before it is read
 #pragma GCC unroll 2
   for (size_t k = 0; k < f.px.size(); k += kLanes) {
     u8x16 v;
@@ -126,7 +172,6 @@ constexpr void frame_stats_histogram(const Frame<W, H>& f, FrameStats& st, Frame
   st.min = static_cast<uint8_t>(mn);
   st.max = static_cast<uint8_t>(mx);
   st.mean = static_cast<float>(total) / static_cast<float>(W * H);
-  h = detail::histogram_of_bins(bin);
 }
 
 }  // namespace lrnav

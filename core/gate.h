@@ -13,6 +13,13 @@
 
 namespace lrnav {
 
+// The rows whose entropy the per-frame path (Perception::process) gives the gate: every
+// second row from 24 rows up (half the histogram's increments on a frame the gate skips;
+// docs/performance.md for the gate decisions and the accuracy before and after), every row
+// of smaller frames (too few pixels for a steady entropy).
+template <int H>
+inline constexpr int kGateRowStep = H >= 24 ? 2 : 1;
+
 struct GateParams {
   bool enabled = true;       // false: every frame is processed
   float threshold = 0.01f;   // fraction of the corridor's first-frame entropy

@@ -115,7 +115,27 @@ void KalmanFilter::reset_heading() {
 }
 
 void KalmanFilter::predict(float dt_s) {
-  if (!finite(dt_s) || dt_s < 0.0f) return;
+  if (predict_unconditioned(dt_s)) condition();
+}
+
+bool KalmanFilter::predict_observe_speed(float dt_s, float speed_mps) {
+  const bool predicted = predict_unconditioned(dt_s);
+  if (!finite(speed_mps) || speed_mps < 0.0f) {
+    if (predicted) condition();
+    return false;
+  }
+  const float saved_gate = p_.gate_sigma;
+  p_.gate_sigma = 0.0f;  // odometry is trusted, never gated
+  const bool ok = scalar_update(kDistDot, -speed_mps, p_.speed_sd * p_.speed_sd, false);
+  p_.gate_sigma = saved_gate;
+  // A prediction that left a non-finite entry fails the update's variance test; the one
+  // condition() still resets the filter then.
+  if (ok || predicted) condition();
+  return ok;
+}
+
+bool KalmanFilter::predict_unconditioned(float dt_s) {
+  if (!finite(dt_s) || dt_s < 0.0f) return false;
   const float t = dt_s > p_.max_dt_s ? p_.max_dt_s : dt_s;
   // Phi X with Phi block diagonal [1 T; 0 1]: written out, it is exact and cheap.
   x_(kTheta) += t * x_(kThetaDot);
@@ -130,7 +150,7 @@ void KalmanFilter::predict(float dt_s) {
   P_(kDist, kDist) += p_.sigma_w_d * p_.sigma_w_d * t;
   P_(kThetaDot, kThetaDot) += p_.sigma_u_theta * p_.sigma_u_theta * t;
   P_(kDistDot, kDistDot) += p_.sigma_u_d * p_.sigma_u_d * t;
-  condition();
+  return true;
 }
 
 bool KalmanFilter::scalar_update(int k, float y, float r, bool robust) {

@@ -131,6 +131,11 @@ class KalmanFilter {
   // d_dot = -speed with standard deviation speed_sd; the distance measures then only have
   // to fix the offset of d. Ignored when not finite or negative.
   bool observe_speed(float speed_mps);
+  // A gated frame's filter step: predict(dt_s) then observe_speed(speed_mps) with one
+  // condition() after both instead of one after each (the prediction's clamps and
+  // symmetrisation are applied together with the update's; P stays symmetric through the
+  // prediction, so the result differs only when a clamp is hit: docs/performance.md).
+  bool predict_observe_speed(float dt_s, float speed_mps);
   // The end wall's expansion between two frames baseline_m of travel apart
   // (core/end_wall_ttc.h, EndWallReading): e = baseline_m / d, a measurement that is linear
   // in the image noise but not in d, so the update is an iterated extended Kalman step
@@ -160,6 +165,7 @@ class KalmanFilter {
  private:
   bool scalar_update(int k, float y, float r, bool robust);
   void condition();  // symmetrise, clamp; reset when non-finite
+  bool predict_unconditioned(float dt_s);  // predict() without its condition(); false: dt ignored
 
   KalmanParams p_{};
   Vec4 x_ = Vec4::Zero();

@@ -170,12 +170,24 @@ const PerceptionOutput& Perception<W, H>::process(const Frame<W, H>& frame, int6
   o.expansion_valid = false;
   if (!initialised_) return o;
 
-  // Statistics and histogram in one pass: the histogram gives the gate's entropy and, kept
-  // for the next processed frame, the Jeffrey divergence and the entropy difference.
+  // Statistics and every pixel's bin in one pass. The gate decides on the entropy of every
+  // kGateRowStep-th row (half the histogram's increments on a gated frame); a frame it lets
+  // through gets the whole histogram, kept for the next processed frame's Jeffrey divergence
+  // and entropy difference, and its entropy.
   FrameStats st;
-  FrameHistogram hist;
-  frame_stats_histogram(frame, st, hist);
-  o.entropy = frame_histogram_entropy_bits<W, H>(hist);
+  FrameBins<W, H> bins;
+  frame_stats_bins(frame, st, bins);
+  FrameHistogram hist = histogram_of_rows<W, H>(bins, 0, kGateRowStep<H>);
+  const float gate_stat = frame_histogram_entropy_bits<W, H>(hist);
+  const auto whole_histogram = [&] {
+    if constexpr (kGateRowStep<H> > 1) {
+      static_assert(kGateRowStep<H> == 2, "the other rows are the odd ones");
+      hist = histogram_sum(hist, histogram_of_rows<W, H>(bins, 1, 2));
+      o.entropy = frame_histogram_entropy_bits<W, H>(hist);
+    } else {
+      o.entropy = gate_stat;
+    }
+  };
   // dt since the last frame the filter saw; a clock step backwards counts as 0.
   float dt = 0.0f;
   if (has_last_t_ && t_us > last_t_us_) dt = static_cast<float>(t_us - last_t_us_) * 1e-6f;
@@ -192,6 +204,7 @@ const PerceptionOutput& Perception<W, H>::process(const Frame<W, H>& frame, int6
 
   if (!informative(st)) {
     // Black, saturated or uniform: measures invalid, filter untouched.
+    whole_histogram();
     finish();
     return o;
   }
@@ -200,16 +213,23 @@ const PerceptionOutput& Perception<W, H>::process(const Frame<W, H>& frame, int6
   // Every informative frame, gated or not (by travel: the newest always, older ones spaced).
   if (cfg_.ttc_by_travel) end_wall_.push(frame, t_us, travel_m_, end_wall_params_);
   else end_wall_.push(frame, t_us);
-  if (gate_.decide(o.entropy) == GateDecision::skip) {
+  if (gate_.decide(gate_stat) == GateDecision::skip) {
     o.gated = true;
-    kf_.predict(dt);  // = kf_.step(dt, z, /*gated=*/true), without an empty observation set
-    kf_.observe_speed(speed_mps);
+    // The entropy of the gate's reference frame moved by the change of the gate's statistic
+    // (less than gate_fraction of the first frame's, or the frame would not be skipped).
+    o.entropy = gate_ref_entropy_ + (gate_stat - gate_ref_stat_);
+    // kf_.step(dt, z, /*gated=*/true) and observe_speed(), with one condition() for both.
+    kf_.predict_observe_speed(dt, speed_mps);
     last_t_us_ = t_us;
     has_last_t_ = true;
     o.valid = true;
     finish();
     return o;
   }
+
+  whole_histogram();
+  gate_ref_stat_ = gate_stat;  // the gate's new reference (decide() returned process)
+  gate_ref_entropy_ = o.entropy;
 
   // The five heading measures.
   const float hr = cfg_.horizon_row;

@@ -120,6 +120,11 @@ class Perception {
   bool has_last_t_ = false;
   FrameHistogram prev_hist_{};           // of the last fully processed frame (distance measures)
   float prev_entropy_ = 0.0f;
+  // The gate's statistic (the entropy of every kGateRowStep-th row) and the frame's entropy
+  // at the gate's reference frame, the last one it let through: a gated frame's entropy is
+  // estimated from them (process()).
+  float gate_ref_stat_ = 0.0f;
+  float gate_ref_entropy_ = 0.0f;
   int64_t prev_frame_t_us_ = 0;
   bool has_prev_frame_ = false;
   float travel_m_ = 0.0f;                // odometric travel since reset (speed * dt)

@@ -47,6 +47,7 @@
 #include "core/measure_jeffrey.h"
 #include "core/measure_lights.h"
 #include "core/measure_phase.h"
+#include "core/phase_slice_sum.h"
 #include "core/measure_symmetry.h"
 #include "core/measure_vanishing_point.h"
 #include "core/perception.h"
@@ -363,6 +364,7 @@ int cmd_bench(int argc, char** argv) {
       {"col_entropy", "Maximum entropy", "Maximum Entropy", 0.02, {}, {}},
       {"col_symmetry", "Maximum symmetry", "Maximum Symmetry", 0.16, {}, {}},
       {"col_phase", "Aggregate phase", "Aggregate Phase", 0.02, {}, {}},
+      {"col_phase_slice", "Aggregate phase, slice sum (sec. 3.3)", "Aggregate Phase", 0.02, {}, {}},
       {"col_vp", "Vanishing point", "Vanishing point (self-similarity)", 1.5, {}, {}},
       {"col_lights", "Median of bright pixels", "Median of bright pixels", 1.39, {}, {}},
       {"dist_ttc", "Time-to-collision (end wall)", "Time-to-collision", 0.26, {}, {}},
@@ -373,7 +375,7 @@ int cmd_bench(int argc, char** argv) {
       {"explorer", "Explorer step", "", -1, {}, {}},
       {"scheduler", "Scheduler tick overhead (5 tasks)", "", -1, {}, {}},
   };
-  enum { kDec, kGate, kEnt, kSym, kPha, kVp, kLig, kTtc, kEd, kJef, kKf, kGeo, kExp, kSch };
+  enum { kDec, kGate, kEnt, kSym, kPha, kPhs, kVp, kLig, kTtc, kEd, kJef, kKf, kGeo, kExp, kSch };
   Stage full{"full", "Full frame (process, gate off + geometry)", "Total", 3.65, {}, {}};
   Stage gated{"gated", "Gated frame (process, gate skips)", "(rapid perception)", 0.28, {}, {}};
 
@@ -435,6 +437,8 @@ int cmd_bench(int argc, char** argv) {
       sample(st[kEnt], ic, 8, [&] { keep(measure_entropy(f, fs)); });
       sample(st[kSym], ic, 8, [&] { keep(measure_symmetry(f, fs)); });
       sample(st[kPha], ic, 8, [&] { keep(measure_phase(f, fs, hr)); });
+      // The dissertation's literal form (not on the path): for the comparison only.
+      sample(st[kPhs], ic, 8, [&] { keep(measure_phase_slice_sum(f, fs)); });
       sample(st[kVp], ic, 8, [&] { keep(measure_vanishing_point(f, fs, hr)); });
       sample(st[kLig], ic, 8, [&] { keep(measure_lights(f, fs, lp, hr)); });
       ew.push(f, t);

@@ -15,6 +15,7 @@
 #include "core/measure_jeffrey.h"
 #include "core/measure_lights.h"
 #include "core/measure_phase.h"
+#include "core/phase_slice_sum.h"
 #include "core/measure_symmetry.h"
 #include "core/measure_ttc.h"
 #include "core/measure_vanishing_point.h"
@@ -110,6 +111,14 @@ void BM_MeasurePhase(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(measure_phase(f, st, 11.5f));
 }
 BENCHMARK(BM_MeasurePhase);
+
+// Section 3.3 as written (slice sums of the Sobel phase), for the comparison only.
+void BM_MeasurePhaseSliceSum(benchmark::State& state) {
+  const Frame32 f = frame32(100);
+  const FrameStats st = frame_stats(f);
+  for (auto _ : state) benchmark::DoNotOptimize(measure_phase_slice_sum(f, st));
+}
+BENCHMARK(BM_MeasurePhaseSliceSum);
 
 void BM_MeasureVanishingPoint(benchmark::State& state) {
   const Frame32 f = frame32(100);

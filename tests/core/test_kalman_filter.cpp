@@ -402,3 +402,52 @@ TEST(KalmanFilter, ResetHeadingKeepsDistance) {
 
 }  // namespace
 }  // namespace lrnav
+
+namespace lrnav {
+namespace {
+
+// The gated frame's step: predict + observe_speed with one condition() gives what the two
+// calls give (nothing to clamp here), ignores bad input like them, and still resets on a
+// non-finite state.
+TEST(KalmanFilter, PredictObserveSpeedEqualsPredictThenObserveSpeed) {
+  const KalmanParams p = test_params();
+  KalmanFilter a(p), b(p);
+  std::mt19937 rng(17);
+  // At most 60 * 0.25 s * 0.5 m/s = 7.5 m of the 15 m: the distance stays clear of its clamp at 0.
+  std::uniform_real_distribution<float> sp(0.0f, 0.5f), dt(0.0f, 0.25f);
+  for (int k = 0; k < 60; ++k) {
+    const float t = dt(rng), v = sp(rng);
+    a.predict(t);
+    const bool oa = a.observe_speed(v);
+    const bool ob = b.predict_observe_speed(t, v);
+    ASSERT_EQ(oa, ob) << k;
+    for (int i = 0; i < 4; ++i) {
+      ASSERT_NEAR(a.state()(i), b.state()(i), 1e-5f * (1.0f + std::fabs(a.state()(i)))) << k;
+      for (int j = 0; j < 4; ++j)
+        ASSERT_NEAR(a.covariance()(i, j), b.covariance()(i, j), 1e-5f * (1.0f + std::fabs(a.covariance()(i, j)))) << k;
+    }
+  }
+  // Bad speed: the prediction alone, as predict() + a rejected observe_speed().
+  a.predict(0.25f);
+  EXPECT_FALSE(a.observe_speed(kNaN));
+  EXPECT_FALSE(b.predict_observe_speed(0.25f, kNaN));
+  EXPECT_FALSE(b.predict_observe_speed(0.25f, -1.0f));
+  a.predict(0.25f);
+  EXPECT_NEAR(a.distance_m(), b.distance_m(), 1e-4f);
+  // Bad dt: the update alone.
+  KalmanFilter c(p);
+  const float d0 = c.distance_m();
+  EXPECT_TRUE(c.predict_observe_speed(kNaN, 0.4f));
+  EXPECT_NEAR(c.distance_m(), d0, 1e-3f);
+  // A non-finite covariance after the prediction resets the filter.
+  KalmanParams q = p;
+  q.sigma_u_d = std::numeric_limits<float>::max();
+  KalmanFilter d(q);
+  const uint32_t resets = d.nonfinite_resets();
+  (void)d.predict_observe_speed(q.max_dt_s, 0.4f);
+  EXPECT_GT(d.nonfinite_resets(), resets);
+  EXPECT_TRUE(std::isfinite(d.distance_m()));
+}
+
+}  // namespace
+}  // namespace lrnav
