@@ -2,10 +2,12 @@
 // Heading measure 1: the column of maximum grey-level entropy (dissertation section 3.1).
 //   H(x) = -sum_v p(v; x) log2 p(v; x),  p(.; x) the histogram of the vertical slice of
 //   width w centred at x;  column = argmax_x H(x), refined to sub-pixel by a parabola.
-// Histograms: kEntropyBins contrast-normalised bins (frame_stats.h). 16 bins: a 32x24 slice
-// 4 pixels wide holds 96 pixels, so 16 bins (6 samples per bin on average) still estimate
-// the distribution, while 256 bins would give every pixel its own bin and a flat entropy of
-// about log2(96) everywhere; 8 bins lose the dim far-corridor detail (docs/algorithms/heading.md).
+// Histograms: kEntropyBins contrast-normalised bins (frame_stats.h). 8 bins: a 32x24 slice
+// 4 pixels wide holds 96 pixels, 12 samples per bin on average; 256 bins would give every
+// pixel its own bin and a flat entropy of about log2(96) everywhere. Until 2026-12-13 it was
+// 16 bins (6 samples a bin); 8 halve the measure's threshold compares and n log2 n look-ups
+// (0.46 -> 0.27 us) and on the render sets the measure is no worse for it (pinhole MAE drives
+// 19.8 -> 18.9 deg, hard sets 17.9 -> 17.5, sweeps 14.7 -> 14.8; docs/performance.md).
 #pragma once
 
 #include <array>
@@ -16,7 +18,7 @@
 
 namespace lrnav {
 
-inline constexpr int kEntropyBins = 16;
+inline constexpr int kEntropyBins = 8;
 
 // Slice width in pixels of a W-wide frame: W/8 (4 at 32x24), at least 2.
 constexpr int entropy_slice_width(int w) { return w / 8 < 2 ? 2 : w / 8; }
