@@ -586,8 +586,7 @@ Status corridor_geometry(const Frame<W, H>& f, const GeometryColumns& cols, cons
     }
   }
   float skip_at = std::numeric_limits<float>::infinity();
-  for (int j = 0; j <= 2 * steps; ++j) {  // 0, -1, +1, -2, ...: ties go to the nearest split
-    const int k = (j & 1) != 0 ? -((j + 1) >> 1) : (j >> 1);
+  auto try_split = [&](int k) {
     const float xt = out.orientation_col + 0.25f * static_cast<float>(k);
     float a1 = 0, a2 = 0, y1 = 0;
     float cost = 0.0f;
@@ -599,14 +598,14 @@ Status corridor_geometry(const Frame<W, H>& f, const GeometryColumns& cols, cons
       // A split wins only with cost < best - 1e-4; skipped when its lower bound is >= best
       // (1e-4 of margin for the float of the double sums).
       auto cannot_win = [&](double lower) { return static_cast<float>(lower) >= skip_at; };
-      if (cannot_win(none)) continue;
+      if (cannot_win(none)) return;
       SideFit fl_fit, fr_fit;
-      if (!side_pass0(L, xt, fl_fit) || !side_pass0(R, xt, fr_fit)) continue;
+      if (!side_pass0(L, xt, fl_fit) || !side_pass0(R, xt, fr_fit)) return;
       if (!fl_fit.exact || !fr_fit.exact) {
-        if (cannot_win(none + fl_fit.cost + fr_fit.cost)) continue;
+        if (cannot_win(none + fl_fit.cost + fr_fit.cost)) return;
         const int cl = split_left[sk], cr = split_right[sk];
-        if (!fl_fit.exact && !side_passes_v(L, fall_pts, 0, cl, xt, fl_fit)) continue;
-        if (!fr_fit.exact && !side_passes_v(R, rise_pts, rise_pts.n - cr, rise_pts.n, xt, fr_fit)) continue;
+        if (!fl_fit.exact && !side_passes_v(L, fall_pts, 0, cl, xt, fl_fit)) return;
+        if (!fr_fit.exact && !side_passes_v(R, rise_pts, rise_pts.n - cr, rise_pts.n, xt, fr_fit)) return;
       }
       cost = static_cast<float>(none + fl_fit.cost + fr_fit.cost);
       a1 = fl_fit.a;
@@ -614,7 +613,7 @@ Status corridor_geometry(const Frame<W, H>& f, const GeometryColumns& cols, cons
     } else {
       cost = fit(xt, a1, a2, y1);
     }
-    if (cost < 0.0f) continue;
+    if (cost < 0.0f) return;
     // Ties (equal cost) go to the split nearest the orientation line.
     if (best_cost < 0.0f || cost < best_cost - 1e-4f) {
       best_cost = cost;
@@ -625,6 +624,17 @@ Status corridor_geometry(const Frame<W, H>& f, const GeometryColumns& cols, cons
       ar = a2;
       yv = y1;
     }
+  };
+  // Coarse to fine: every second split (0.5 px) nearest first (0, -2, +2, -4, ...: ties go to
+  // the nearest), then the two beside the best (docs/algorithms/geometry.md).
+  for (int j = 0; j <= steps; ++j) {
+    const int m = (j & 1) != 0 ? -((j + 1) >> 1) : (j >> 1);
+    if (2 * m >= -steps && 2 * m <= steps) try_split(2 * m);
+  }
+  {
+    const int kc = best_k;
+    for (int k : {kc - 1, kc + 1})
+      if (k >= -steps && k <= steps) try_split(k);
   }
   auto side_ok = [&](int sd) {
     int cnt = 0;
