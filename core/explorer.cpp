@@ -68,6 +68,8 @@ const char* reason_name(Reason r) {
     case Reason::at_opening_centre: return "at_opening_centre";
     case Reason::path_blocked: return "path_blocked";
     case Reason::way_ahead_open: return "way_ahead_open";
+    case Reason::turn_blocked: return "turn_blocked";
+    case Reason::opening_cue: return "opening_cue";
   }
   return "unknown";
 }
@@ -123,6 +125,8 @@ Status validate(const ExplorerConfig& c, const char** why) {
   else if (!in(c.side_edge_timeout_s, 1.0f, 600.0f)) w = "side_edge_timeout_s must be 1..600";
   else if (!in(c.side_advance_m, 0.0f, 5.0f)) w = "side_advance_m must be 0..5";
   else if (!in(c.side_memory_radius_m, 0.0f, 5.0f)) w = "side_memory_radius_m must be 0..5";
+  else if (c.side_cue_frames < 0 || c.side_cue_frames > 1000) w = "side_cue_frames must be 0..1000";
+  else if (!in(c.side_cue_ahead_m, 0.0f, 10.0f)) w = "side_cue_ahead_m must be 0..10";
   else if (!in(c.heading_snap_gain, 0.0f, 1.0f)) w = "heading_snap_gain must be 0..1";
   else if (!in(c.heading_agree_deg, 0.5f, 45.0f)) w = "heading_agree_deg must be 0.5..45";
   else if (!in(c.heading_trust_s, 0.0f, 30.0f)) w = "heading_trust_s must be 0..30";
@@ -171,6 +175,7 @@ void Explorer::reset(int64_t t_us) {
   h_open_max_ = 0.0f;
   h_corridor_ = h_wall_ = 0.0f;
   from_stall_ = false;
+  from_blocked_turn_ = false;
   blocked_stop_ = false;
   reset_lateral();
   next_left_first_ = cfg_.probe_left_first;
@@ -181,6 +186,10 @@ void Explorer::reset(int64_t t_us) {
   agree_frames_ = disagree_frames_ = 0;
   have_theta_ = false;
   travelled_ = 0.0;
+  path_m_ = 0.0;
+  cue_at_m_ = -1.0;
+  probe_gap_m_ = 0.0;
+  cue_probe_ = false;
   mid_probe_ = false;
   prev_open_ = this_open_ = 0;
   n_places_ = 0;
@@ -262,6 +271,7 @@ void Explorer::enter(State s, Reason r, int64_t t_us) {
     // it came from (rotating in place near its corners risks the footprint).
     travelled_ = same_corridor ? 0.0 : -static_cast<double>(cfg_.side_probe_first_m);
     if (!same_corridor) {
+      cue_at_m_ = -1.0;         // a cue seen in the last corridor does not apply here
       corridor_fresh_ = true;   // the next settled sample restarts the corridor entropy
       prev_open_ = 0;
       reset_lateral();          // a new corridor: its centre line is unknown
@@ -269,7 +279,12 @@ void Explorer::enter(State s, Reason r, int64_t t_us) {
     close_frames_ = 0;
     mid_probe_ = false;
   }
-  if (s == State::recover) ++stats_.recoveries;
+  if (s == State::recover) {
+    ++stats_.recoveries;
+    // A turn or scan that timed out was (in the closed loop) almost always held by the safety
+    // layer next to a wall: scanning again on the spot times out again. Reverse first.
+    if (r == Reason::turn_timeout) from_blocked_turn_ = true;
+  }
 }
 
 float Explorer::elapsed_s(int64_t t_us) const {
@@ -428,10 +443,14 @@ Command Explorer::follow(const Input& in) {
   // frame aligned (update_pose).
   float heading_deg = p.heading_deg;
   // Just after a turn the odometry carries the turn's scale error: the perception leads.
-  const bool fresh_corridor = elapsed_s(t) < cfg_.follow_settle_s + cfg_.heading_trust_s;
+  // (Not after a side probe that went straight on: its turns were odometric and absolute
+  // against the axis, and the heading there is often still pulled by the opening beside.)
+  const bool fresh_corridor = !same_corridor && elapsed_s(t) < cfg_.follow_settle_s + cfg_.heading_trust_s;
   if (cfg_.fuse_odometry && have_axis_ && !fresh_corridor &&
       !(std::fabs(p.heading_deg - odo_heading_deg()) < cfg_.heading_agree_deg)) {
-    if (++disagree_frames_ > cfg_.heading_resync_frames) {
+    // While a cue probe is pending the disagreement is the opening's pull, not an odometric
+    // error: no re-sync (it would steer the robot diagonally into the opening).
+    if (++disagree_frames_ > cfg_.heading_resync_frames && cue_at_m_ < 0.0) {
       // A lasting disagreement: the odometric frame is wrong, not the perception. Re-sync.
       theta_off_ = wrap_pi(theta_off_ + static_cast<double>((odo_heading_deg() - p.heading_deg) * kDeg));
       disagree_frames_ = 0;
@@ -442,6 +461,10 @@ Command Explorer::follow(const Input& in) {
   } else {
     disagree_frames_ = 0;
   }
+  // The heading pulled sideways: an opening lies ahead. Probe when the robot is beside it.
+  if (cfg_.side_probe_interval_m > 0.0f && cfg_.side_cue_frames > 0 && disagree_frames_ == cfg_.side_cue_frames &&
+      cue_at_m_ < 0.0)
+    cue_at_m_ = path_m_ + static_cast<double>(cfg_.side_cue_ahead_m);
   const float err_deg = heading_deg - target_deg;
   Command c;
   c.w_radps = cfg_.heading_gain * err_deg * kDeg;  // turned right -> turn left (CCW)
@@ -702,11 +725,13 @@ void Explorer::update_pose(const Input& in) {
   update_lateral(lin, ds, perc_heading ? p.heading_deg : odo_heading_deg());
   if (state_ == State::follow) {
     travelled_ += std::fabs(ds);
+    path_m_ += std::fabs(ds);
     follow_s_ += ds;
     // Corridors meet at right angles: pull the odometric heading onto the nearest axis.
     // Only estimates that agree with odometry within heading_agree_deg pull it.
     const float e = elapsed_s(in.t_us);
-    const bool fresh_corridor = e < cfg_.follow_settle_s + cfg_.heading_trust_s;
+    const bool same_corridor = last_reason_ == Reason::go_straight || last_reason_ == Reason::way_ahead_open;
+    const bool fresh_corridor = !same_corridor && e < cfg_.follow_settle_s + cfg_.heading_trust_s;
     if (p.valid && p.heading_valid && std::fabs(p.heading_deg) < 10.0f && e >= cfg_.follow_settle_s &&
         (!have_axis_ || fresh_corridor || std::fabs(p.heading_deg - odo_heading_deg()) < cfg_.heading_agree_deg)) {
       const double axis = th + static_cast<double>(p.heading_deg * kDeg);
@@ -750,9 +775,13 @@ int Explorer::choose_direction(const Place& pl, int fwd) {
 bool Explorer::side_probe_point(const Input& in) {
   const Percept& p = in.percept;
   if (cfg_.side_probe_interval_m <= 0.0f) return false;
+  const bool cue_due = cue_at_m_ >= 0.0 && path_m_ >= cue_at_m_;
+  if (cue_due) cue_at_m_ = -1.0;
   if (p.distance_valid && p.distance_m < cfg_.side_probe_min_end_m && !ahead_open()) return false;
-  if (travelled_ < static_cast<double>(cfg_.side_probe_interval_m)) return false;
+  if (!cue_due && travelled_ < static_cast<double>(cfg_.side_probe_interval_m)) return false;
+  probe_gap_m_ = travelled_ > 0.0 ? travelled_ : 0.0;
   travelled_ = 0.0;
+  cue_probe_ = cue_due;
   // Probed here before and both sides were walls: no need to stop again.
   const int k = find_place(est_x_, est_y_, static_cast<double>(cfg_.side_memory_radius_m), false);
   if (k >= 0 && places_[static_cast<size_t>(k)].open == 0 && places_[static_cast<size_t>(k)].probed != 0) {
@@ -768,7 +797,9 @@ bool Explorer::side_probe_point(const Input& in) {
   }
   place_ = slot;
   ++stats_.side_probes;
-  enter(State::side_stop, Reason::probe_point, in.t_us);
+  if (cue_due) ++stats_.cue_probes;
+  cue_at_m_ = -1.0;
+  enter(State::side_stop, cue_due ? Reason::opening_cue : Reason::probe_point, in.t_us);
   return true;
 }
 
@@ -990,7 +1021,10 @@ Command Explorer::step(const Input& in) {
               // The opening lies between the wall->open transition (half an interval before
               // the first open point) and the open->wall one (half a step after the last open
               // point): the camera's field-of-view bias cancels in the middle.
-              const double near = -0.5 * static_cast<double>(cfg_.side_probe_interval_m);
+              // The near edge: half way back to the previous probe point (at most half a
+              // metre); a probe the opening cue placed is at the opening's near part.
+              const double gap = probe_gap_m_ < 1.0 ? probe_gap_m_ : 1.0;
+              const double near = cue_probe_ ? -0.5 * static_cast<double>(cfg_.side_edge_step_m) : -0.5 * gap;
               const double far = open ? s_along_ : 0.5 * (last_open_s_ + s_along_);
               centre_s_ = 0.5 * (near + far);
               centre_known_ = true;
@@ -1070,15 +1104,16 @@ Command Explorer::step(const Input& in) {
                          std::fabs(in.odom.w_radps) < 3.0f * kDeg && std::fabs(cmd_.v_mps) < 1e-3f &&
                          std::fabs(cmd_.w_radps) < 1e-3f;
       if ((still && e >= 0.3f) || e > cfg_.stop_timeout_s) {
-        if (from_stall_ && cfg_.back_off_m > 0.0f) {
+        if ((from_stall_ || from_blocked_turn_) && cfg_.back_off_m > 0.0f) {
           back_x_ = in.odom.x_m;
           back_y_ = in.odom.y_m;
-          enter(State::back_off, Reason::stalled, t);
+          enter(State::back_off, from_stall_ ? Reason::stalled : Reason::turn_blocked, t);
         } else {
           scan_for_junction_ = false;
           start_scan(Reason::recovered_stop, t);
         }
         from_stall_ = false;
+        from_blocked_turn_ = false;
       }
       break;
     }

@@ -69,6 +69,8 @@ enum class Reason : uint8_t {
   at_opening_centre,     // side_advance: reached the estimated centre of the opening
   path_blocked,          // follow/approach: the safety layer held a protective stop too long
   way_ahead_open,        // stop_at_end: the entropy facing ahead is the corridor's: no end here
+  turn_blocked,          // recover: the last turn or scan timed out (rotation held near a wall): back off first
+  opening_cue,           // follow: the heading is pulled sideways (an opening beside the robot): probe now
 };
 const char* reason_name(Reason r);
 
@@ -191,7 +193,7 @@ struct ExplorerConfig {
   bool scan_at_junction = false;      // full 360 scan at each end (needs classify to pay off)
   // Side probes in the middle of corridors (an extension of section 8.3: the dissertation's
   // robot only turns at ends, so it never takes a side corridor it passes). 0 = off.
-  float side_probe_interval_m = 1.0f;
+  float side_probe_interval_m = 3.0f;
   float side_probe_min_end_m = 3.0f;  // no side probe when the end is closer than this
   float side_probe_first_m = 1.0f;    // extra travel before the first probe in a new corridor
   float side_open_drop_bits = 0.4f;   // side open: H >= H(along the corridor) - this
@@ -200,6 +202,14 @@ struct ExplorerConfig {
   int side_edge_max_steps = 8;
   float side_edge_timeout_s = 90.0f;
   float side_memory_radius_m = 0.5f;  // no new probe this close to a point with walls both sides
+  // Opening cue: near a side opening the perception's heading is pulled 10-50 deg towards it
+  // for seconds (in the simulated worlds a disagreement with the odometric heading of more than
+  // heading_agree_deg had an opening within 2.5 m ahead on 99 % of follow frames). After
+  // side_cue_frames consecutive such frames a side probe is scheduled side_cue_ahead_m
+  // further on (the opening's near part is about 1.8-2 m ahead at the cue's onset), so the
+  // regular probes can be sparse. 0 = off.
+  int side_cue_frames = 10;
+  float side_cue_ahead_m = 2.0f;
   uint32_t seed = 0x9e3779b9u;        // tie-breaks between equally taken directions
   float heading_snap_gain = 0.05f;    // odometric heading pulled onto the corridor axes per frame
   float heading_agree_deg = 8.0f;     // only estimates this close to odometry pull it
@@ -247,6 +257,7 @@ struct ExplorerStats {
   uint32_t recoveries = 0;
   uint32_t scans = 0;
   uint32_t side_probes = 0;          // probes in the middle of corridors
+  uint32_t cue_probes = 0;           // ... of them scheduled by the opening cue
   uint32_t side_turns = 0;           // side corridors taken from the middle of a corridor
   uint32_t memory_hits = 0;          // probe points answered from memory
   uint32_t heading_outliers = 0;     // follow frames steered on odometry instead
@@ -357,6 +368,7 @@ class Explorer {
   int64_t last_valid_us_ = 0;
   int64_t stall_since_us_ = -1;
   bool from_stall_ = false;
+  bool from_blocked_turn_ = false;  // recover entered on a turn/scan timeout: back off first
   bool blocked_stop_ = false;  // stop_at_end entered for a blocked path (keep h_wall_)
   float h_corridor_ = 0.0f;    // max entropy seen facing down the current corridor
   float h_wall_ = 0.0f;        // entropy facing the end wall at the stop
@@ -400,6 +412,10 @@ class Explorer {
   int disagree_frames_ = 0;
   double odo_x_ = 0.0, odo_y_ = 0.0;
   double travelled_ = 0.0;     // along the corridor since the last probe point or turn
+  double path_m_ = 0.0;        // total path length in follow (the opening cue's odometer)
+  double cue_at_m_ = -1.0;     // a cue probe is due when path_m_ reaches this (< 0: none)
+  double probe_gap_m_ = 0.0;   // travelled between the previous probe point and this one
+  bool cue_probe_ = false;     // the current side probe was scheduled by the opening cue
   bool mid_probe_ = false;     // the probe states serve a side probe (not an end)
   float h_axis_ = 0.0f;        // entropy facing along the corridor at the probe point
   int place_ = -1;             // memory entry of the current probe point

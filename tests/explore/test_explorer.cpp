@@ -583,6 +583,24 @@ TEST(Explorer, TurnTimeoutRecovers) {
   EXPECT_TRUE(h.saw(State::probe_first, State::recover, Reason::turn_timeout));
 }
 
+TEST(Explorer, RecoveryAfterATurnTimeoutBacksOffBeforeScanning) {
+  // A turn that times out was held (next to a wall): scanning on the spot would time out
+  // again, so the robot reverses first.
+  Harness h;
+  to_end(h);
+  use_scene(h, Scene{{kPi / 2}});
+  h.rotates = false;
+  ASSERT_TRUE(h.run_until(State::recover, h.cfg.stop_timeout_s + h.cfg.turn_timeout_s + 1.0));
+  h.rotates = true;
+  ASSERT_TRUE(h.run_until(State::back_off, 3.0));
+  EXPECT_TRUE(h.saw(State::recover, State::back_off, Reason::turn_blocked));
+  EXPECT_STREQ(reason_name(Reason::turn_blocked), "turn_blocked");
+  h.run(0.5);
+  EXPECT_LT(h.cmd.v_mps, 0.0f);
+  ASSERT_TRUE(h.run_until(State::scan, 5.0));
+  EXPECT_TRUE(h.saw(State::back_off, State::scan, Reason::backed_off));
+}
+
 TEST(Explorer, TurnAroundTimeoutRecovers) {
   Harness h;
   to_end(h);
@@ -611,8 +629,15 @@ void opening_scene(Harness& h) {
   };
 }
 
+// The scene's opening (x 3..5) is sized for probes every metre.
+ExplorerConfig probe_every_metre() {
+  ExplorerConfig c;
+  c.side_probe_interval_m = 1.0f;
+  return c;
+}
+
 TEST(Explorer, SideProbeStopsProbesBothSidesAndGoesStraightAtWalls) {
-  Harness h;
+  Harness h(probe_every_metre());
   opening_scene(h);
   h.to_follow();
   ASSERT_TRUE(h.run_until(State::side_stop, 5.0));
@@ -630,7 +655,7 @@ TEST(Explorer, SideProbeStopsProbesBothSidesAndGoesStraightAtWalls) {
 TEST(Explorer, SideProbeTakesAnOpeningAtItsCentreOrGoesOn) {
   int turned = 0, straight = 0;
   for (uint32_t seed = 1; seed <= 8; ++seed) {
-    ExplorerConfig c;
+    ExplorerConfig c = probe_every_metre();
     c.seed = seed;
     Harness h(c);
     opening_scene(h);
@@ -654,6 +679,56 @@ TEST(Explorer, SideProbeTakesAnOpeningAtItsCentreOrGoesOn) {
   }
   EXPECT_GT(turned, 0);
   EXPECT_GT(straight, 0);
+}
+
+TEST(Explorer, OpeningCueSchedulesASideProbeAhead) {
+  // Regular probes far apart: only the cue can place this one.
+  ExplorerConfig c;
+  c.side_probe_interval_m = 50.0f;
+  Harness h(c);
+  h.p = Harness::corridor(30.0f);
+  h.to_follow();
+  h.run(3.0);  // settled, the snapped frame aligned
+  // The heading is pulled 20 deg towards an opening for a second, odometry says straight.
+  h.p = Harness::corridor(30.0f, -20.0f);
+  const int n = c.side_cue_frames;
+  for (int i = 0; i < n + 20; ++i) h.step();
+  EXPECT_NEAR(h.cmd.w_radps, 0.0f, 0.02f) << "the pull must not steer";
+  const double x_cue = h.odom.x_m;
+  h.script = [](Harness& hh) {  // walls both sides: low entropy facing away from the axis
+    hh.p = Harness::corridor(30.0f);
+    if (std::fabs(wrap_pi(hh.odom.theta_rad)) < 30.0 * kDeg) return;
+    hh.p.heading_valid = false;
+    hh.p.entropy = 3.0f;
+  };
+  ASSERT_TRUE(h.run_until(State::side_stop, 20.0));
+  EXPECT_TRUE(h.saw(State::follow, State::side_stop, Reason::opening_cue));
+  EXPECT_STREQ(reason_name(Reason::opening_cue), "opening_cue");
+  EXPECT_EQ(h.ex.stats().cue_probes, 1u);
+  // The probe is about side_cue_ahead_m past the cue's onset (n frames before x_cue).
+  EXPECT_NEAR(h.odom.x_m - x_cue, c.side_cue_ahead_m, 0.5);
+  ASSERT_TRUE(h.run_until(State::follow, 20.0));
+  EXPECT_TRUE(h.saw(State::turn, State::follow, Reason::go_straight));
+  // A short pull (fewer frames than side_cue_frames) schedules nothing.
+  h.run(4.0);
+  h.script = nullptr;
+  h.p = Harness::corridor(30.0f, -20.0f);
+  for (int i = 0; i < n - 2; ++i) h.step();
+  h.p = Harness::corridor(30.0f);
+  h.run(15.0);
+  EXPECT_EQ(h.ex.stats().cue_probes, 1u);
+  // Off with side probes off.
+  ExplorerConfig off;
+  off.side_probe_interval_m = 0.0f;
+  Harness h2(off);
+  h2.p = Harness::corridor(30.0f);
+  h2.to_follow();
+  h2.run(3.0);
+  h2.p = Harness::corridor(30.0f, -20.0f);
+  for (int i = 0; i < n + 20; ++i) h2.step();
+  h2.p = Harness::corridor(30.0f);
+  h2.run(10.0);
+  EXPECT_EQ(h2.ex.stats().side_probes, 0u);
 }
 
 // --- recovery: scan for the corridor --------------------------------------------------------
