@@ -127,6 +127,7 @@ Status validate(const ExplorerConfig& c, const char** why) {
   else if (!in(c.side_memory_radius_m, 0.0f, 5.0f)) w = "side_memory_radius_m must be 0..5";
   else if (c.side_cue_frames < 0 || c.side_cue_frames > 1000) w = "side_cue_frames must be 0..1000";
   else if (!in(c.side_cue_ahead_m, 0.0f, 10.0f)) w = "side_cue_ahead_m must be 0..10";
+  else if (!in(c.probe_align_max_deg, 0.0f, 45.0f)) w = "probe_align_max_deg must be 0..45";
   else if (!in(c.heading_snap_gain, 0.0f, 1.0f)) w = "heading_snap_gain must be 0..1";
   else if (!in(c.heading_agree_deg, 0.5f, 45.0f)) w = "heading_agree_deg must be 0.5..45";
   else if (!in(c.heading_trust_s, 0.0f, 30.0f)) w = "heading_trust_s must be 0..30";
@@ -698,6 +699,13 @@ float Explorer::odo_heading_deg() const {
   return static_cast<float>(wrap_pi(axis - th) / static_cast<double>(kDeg));  // > 0: right of the axis
 }
 
+double Explorer::axis_correction() const {
+  if (!have_axis_ || cfg_.probe_align_max_deg <= 0.0f) return 0.0;
+  const double c = static_cast<double>(odo_heading_deg() * kDeg);  // > 0: right of the axis -> CCW
+  const double m = static_cast<double>(cfg_.probe_align_max_deg * kDeg);
+  return c > m ? m : (c < -m ? -m : c);
+}
+
 int Explorer::dir_index(double theta) const {
   const long k = std::lround(theta / (kPi / 2.0));
   return static_cast<int>(((k % 4) + 4) % 4);
@@ -948,7 +956,7 @@ Command Explorer::step(const Input& in) {
         } else {
           left_first_ = next_left_first_;
           next_left_first_ = !next_left_first_;
-          start_turn(State::probe_first, left_first_ ? kPi / 2.0 : -kPi / 2.0, Reason::stopped, t);
+          start_turn(State::probe_first, (left_first_ ? kPi / 2.0 : -kPi / 2.0) + axis_correction(), Reason::stopped, t);
         }
       }
       break;
@@ -963,7 +971,7 @@ Command Explorer::step(const Input& in) {
         mid_probe_ = true;
         left_first_ = next_left_first_;
         next_left_first_ = !next_left_first_;
-        start_turn(State::probe_first, left_first_ ? kPi / 2.0 : -kPi / 2.0, Reason::stopped, t);
+        start_turn(State::probe_first, (left_first_ ? kPi / 2.0 : -kPi / 2.0) + axis_correction(), Reason::stopped, t);
       }
       break;
     }

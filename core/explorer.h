@@ -209,9 +209,15 @@ struct ExplorerConfig {
   // further on (the opening's near part is about 1.8-2 m ahead at the cue's onset), so the
   // regular probes can be sparse. 0 = off.
   int side_cue_frames = 10;
+  // Probe turns aim at the corridor axis of the snapped odometric frame, not at the heading the
+  // robot happened to stop with (a probe begun 12 deg off the axis otherwise went straight on
+  // 12 deg off it, into the opening's corner); corrections up to this angle; 0 = off. (Aligning
+  // on the perceived heading instead, when it agreed with odometry, did no better.)
+  float probe_align_max_deg = 20.0f;
   float side_cue_ahead_m = 2.0f;
   uint32_t seed = 0x9e3779b9u;        // tie-breaks between equally taken directions
-  float heading_snap_gain = 0.05f;    // odometric heading pulled onto the corridor axes per frame
+  float heading_snap_gain = 0.01f;    // odometric heading pulled onto the corridor axes per frame (0.05 let
+                                      // a slowly growing pull near an opening drag the frame along)
   float heading_agree_deg = 8.0f;     // only estimates this close to odometry pull it
   int heading_resync_frames = 150;    // disagreement lasting this long: trust the perception
   float heading_trust_s = 2.0f;       // after the settle time: perception leads, fast snap
@@ -321,6 +327,7 @@ class Explorer {
   void update_pose(const Input& in);
   [[nodiscard]] int dir_index(double theta) const;
   [[nodiscard]] float odo_heading_deg() const;
+  [[nodiscard]] double axis_correction() const;  // CCW rad onto the snapped axis (probe_align_max_deg)
   int find_place(double x, double y, double radius, bool with_open) const;
   int choose_direction(const Place& pl, int fwd);
   bool side_probe_point(const Input& in);

@@ -26,7 +26,7 @@ bool set_field(lrnav::explore::ExplorerConfig& c, const char* kv) {
   F(heading_snap_gain) F(heading_trust_s) F(follow_settle_s) F(side_probe_interval_m) F(side_advance_m)
   F(side_edge_step_m) F(side_open_drop_bits) F(open_fraction) F(open_min_gain_bits) F(slow_zone_m)
   F(min_speed_frac) F(align_heading_deg) F(back_off_m) F(side_probe_min_end_m) F(side_probe_first_m)
-  F(invalid_recover_s) F(approach_speed_mps) F(end_check_m) F(end_wall_tol_m)
+  F(invalid_recover_s) F(approach_speed_mps) F(side_cue_ahead_m) F(probe_align_max_deg) I(side_cue_frames) F(end_check_m) F(end_wall_tol_m)
   F(open_ahead_drop_bits) F(false_end_skip_m) F(open_ahead_ref_m) F(side_memory_radius_m)
   I(lateral_confirm) I(lateral_resync_frames) I(close_confirm_frames) I(heading_resync_frames)
   I(end_confirm_frames) I(open_ahead_frames)
