@@ -103,6 +103,7 @@ struct Input {
   bool base_stalled = false;   // stall or bumper bits from the base
   bool motion_inhibited = false;  // the watchdog holds the base: no stall detection
   bool path_blocked = false;      // the safety layer has held a protective stop too long
+  bool path_stopped = false;      // the safety layer stops or holds the robot now
 };
 
 struct Command {
@@ -237,6 +238,20 @@ struct ExplorerConfig {
   float back_off_m = 0.25f;
   float back_off_speed_mps = 0.10f;
   float back_off_timeout_s = 4.0f;
+  // A blocked path (Input::path_blocked: the safety layer has held a protective stop for
+  // safety.blocked_after_s, the bounded wait for something that moves to pass): reverse this
+  // far (the layer checks the rear) to give a waiting person room, then probe the sides and
+  // take an open one or turn back; a rotation blocked that long backs off and scans again.
+  // The blocked place (odometry, just ahead of the robot) is remembered for blocked_memory_s:
+  // following towards it within blocked_radius_m reacts as a blocked path again at once.
+  float blocked_back_off_m = 0.5f;
+  float blocked_memory_s = 60.0f;
+  float blocked_radius_m = 1.2f;
+  float blocked_retry_s = 5.0f;       // at most one reaction per this long
+  // A protective stop (Input::path_stopped) while driving forward with the end seen this
+  // close (perceived distance, from the camera) is that wall: the reaction to a blocked path
+  // follows at once, without the layer's wait for something that moves. 0 = off.
+  float blocked_seen_wall_m = 0.85f;
   float startup_timeout_s = 3.0f;
   int startup_valid_frames = 5;
   // Optional junction classifier.
@@ -377,6 +392,16 @@ class Explorer {
   bool from_stall_ = false;
   bool from_blocked_turn_ = false;  // recover entered on a turn/scan timeout: back off first
   bool blocked_stop_ = false;  // stop_at_end entered for a blocked path (keep h_wall_)
+  // Blocked places (odometry frame) and the reaction to a blocked path.
+  struct BlockedPlace { double x = 0.0, y = 0.0; int64_t t_us = -1; };
+  static constexpr int kBlockedPlaces = 8;
+  std::array<BlockedPlace, kBlockedPlaces> blocked_at_{};
+  int blocked_next_ = 0;
+  int64_t blocked_react_us_ = -1;  // last reaction
+  uint8_t blocked_back_ = 0;       // back_off for a blocked path: 1 forward was blocked, 2 a rotation
+  bool on_path_blocked(const Input& in, int64_t t);
+  [[nodiscard]] int blocked_place_ahead(const Input& in, int64_t t) const;  // index or -1
+  [[nodiscard]] bool stopped_at_seen_wall(const Input& in) const;
   float h_corridor_ = 0.0f;    // max entropy seen facing down the current corridor
   float h_wall_ = 0.0f;        // entropy facing the end wall at the stop
   bool has_corridor_h_ = false;

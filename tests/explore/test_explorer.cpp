@@ -39,6 +39,7 @@ struct Harness {
   bool stalled = false;
   bool inhibited = false;
   bool blocked = false;   // the safety layer's lasting protective stop
+  bool stopped = false;   // the safety layer stops the robot now
   bool rotates = true;    // the base obeys w
   bool translates = true; // the base obeys v
   Command cmd;
@@ -69,6 +70,7 @@ struct Harness {
     in.base_stalled = stalled;
     in.motion_inhibited = inhibited;
     in.path_blocked = blocked;
+    in.path_stopped = stopped;
     cmd = ex.step(in);
     const double s = static_cast<double>(dt) * 1e-6;
     odom.v_mps = translates ? cmd.v_mps : 0.0f;
@@ -493,58 +495,128 @@ TEST(Explorer, LateralCueIsForgottenInANewCorridor) {
 
 // --- path blocked (the safety layer's lasting protective stop, issue 10) -----------------
 
-TEST(Explorer, PathBlockedInFollowProbesTheSidesAndTakesAnOpenOne) {
+TEST(Explorer, PathBlockedInFollowBacksOffThenProbesTheSidesAndTakesAnOpenOne) {
   Harness h;
   h.to_follow();
   ASSERT_EQ(h.ex.state(), State::follow);
   const Scene scene{{-kPi / 2}};  // an opening on the right; ahead is open but blocked
   h.script = [scene](Harness& hh) {
     hh.p = Harness::corridor(10.0f);
-    if (hh.ex.state() != State::follow) {
+    if (hh.ex.state() != State::follow && hh.ex.state() != State::back_off) {
       hh.p.heading_valid = false;
       hh.p.entropy = scene.entropy(hh.odom.theta_rad);
     }
   };
+  const double x0 = h.odom.x_m;
   h.blocked = true;
   h.step();
-  EXPECT_EQ(h.ex.state(), State::stop_at_end);
-  EXPECT_TRUE(h.saw(State::follow, State::stop_at_end, Reason::path_blocked));
+  EXPECT_EQ(h.ex.state(), State::back_off);
+  EXPECT_TRUE(h.saw(State::follow, State::back_off, Reason::path_blocked));
   EXPECT_STREQ(reason_name(Reason::path_blocked), "path_blocked");
   EXPECT_EQ(h.ex.stats().blocked, 1u);
-  h.blocked = false;  // the stop is released once the robot turns away
+  h.blocked = false;  // the layer lets the robot reverse (its rear is clear)
+  ASSERT_TRUE(h.run_until(State::stop_at_end, 10.0));
+  EXPECT_TRUE(h.saw(State::back_off, State::stop_at_end, Reason::path_blocked));
+  EXPECT_NEAR(x0 - h.odom.x_m, h.cfg.blocked_back_off_m, 0.05) << "backed off to give room";
   ASSERT_TRUE(h.run_until(State::follow, 20.0));
   EXPECT_TRUE(h.saw(State::probe_second, State::follow, Reason::second_side_open));
   EXPECT_NEAR(h.odom.theta_rad, -kPi / 2, 4.0 * kDeg);
 }
 
-TEST(Explorer, PathBlockedWithBothSidesWallsTurnsAround) {
+TEST(Explorer, PathBlockedWithBothSidesWallsTurnsBack) {
   Harness h;
   h.to_follow();
   h.script = [](Harness& hh) {
     hh.p = Harness::corridor(10.0f);
-    if (hh.ex.state() != State::follow) {
+    if (hh.ex.state() != State::follow && hh.ex.state() != State::back_off) {
       hh.p.heading_valid = false;
       hh.p.entropy = 3.0f;  // walls either side (and an obstacle ahead)
     }
   };
   h.blocked = true;
-  ASSERT_TRUE(h.run_until(State::turn_around, 20.0));
-  EXPECT_TRUE(h.saw(State::follow, State::stop_at_end, Reason::path_blocked));
+  h.step();
+  h.blocked = false;
+  ASSERT_TRUE(h.run_until(State::turn_around, 30.0));
+  EXPECT_TRUE(h.saw(State::follow, State::back_off, Reason::path_blocked));
   EXPECT_TRUE(h.saw(State::probe_second, State::turn_around, Reason::dead_end));
   ASSERT_TRUE(h.run_until(State::follow, 10.0));
   EXPECT_NEAR(std::fabs(h.odom.theta_rad), kPi, 4.0 * kDeg);
-  EXPECT_EQ(h.ex.stats().blocked, 1u) << "turns in place are not blocked";
+  EXPECT_EQ(h.ex.stats().blocked, 1u);
 }
 
-TEST(Explorer, PathBlockedIsIgnoredWhileTurningInPlace) {
+TEST(Explorer, AReversingRobotBlockedBehindGoesOnWithoutTheBackOff) {
+  Harness h;
+  h.to_follow();
+  use_scene(h, Scene{{}});
+  h.blocked = true;
+  h.translates = false;  // neither forward nor back
+  h.step();
+  ASSERT_EQ(h.ex.state(), State::back_off);
+  ASSERT_TRUE(h.run_until(State::stop_at_end, h.cfg.blocked_retry_s + 0.5));
+  EXPECT_TRUE(h.saw(State::back_off, State::stop_at_end, Reason::path_blocked));
+  EXPECT_EQ(h.ex.stats().blocked, 2u);
+}
+
+TEST(Explorer, ABlockedRotationBacksOffAndScansAgain) {
   Harness h;
   to_end(h);
   use_scene(h, Scene{{kPi / 2}});
   ASSERT_TRUE(h.run_until(State::probe_first, h.cfg.stop_timeout_s + 0.5));
+  h.blocked = true;  // the turn's sweep is blocked (a person beside the robot)
+  h.step();
+  EXPECT_EQ(h.ex.state(), State::back_off);
+  EXPECT_TRUE(h.saw(State::probe_first, State::back_off, Reason::path_blocked));
+  EXPECT_EQ(h.ex.stats().blocked, 1u);
+  h.blocked = false;
+  ASSERT_TRUE(h.run_until(State::scan, 10.0));
+  EXPECT_TRUE(h.saw(State::back_off, State::scan, Reason::backed_off));
+}
+
+TEST(Explorer, ABlockedPlaceIsNotDrivenIntoAgainWhileRemembered) {
+  Harness h;
+  h.to_follow();
+  use_scene(h, Scene{{}});  // walls either side everywhere: blocked ahead means turning back
   h.blocked = true;
-  h.run(0.5);
-  EXPECT_EQ(h.ex.state(), State::probe_first);
-  EXPECT_EQ(h.ex.stats().blocked, 0u);
+  h.step();
+  h.blocked = false;
+  ASSERT_TRUE(h.run_until(State::turn_around, 30.0));
+  ASSERT_TRUE(h.run_until(State::follow, 10.0));  // heading back, away from the blocked place
+  h.run(2.0);
+  // An end behind: turn back towards the blocked place (which the layer no longer reports).
+  h.script = nullptr;
+  h.p = Harness::corridor(1.4f);
+  ASSERT_TRUE(h.run_until(State::stop_at_end, 5.0));
+  use_scene(h, Scene{{}});
+  ASSERT_TRUE(h.run_until(State::turn_around, 30.0));
+  ASSERT_TRUE(h.run_until(State::follow, 10.0));
+  EXPECT_NEAR(std::fabs(h.odom.theta_rad), 0.0, 5.0 * kDeg);
+  const size_t before = h.log.size();
+  ASSERT_TRUE(h.run_until(State::back_off, 20.0)) << "reacts before the layer has to stop it";
+  EXPECT_EQ(h.log.back().reason, Reason::path_blocked);
+  EXPECT_GT(h.log.size(), before);
+  EXPECT_EQ(h.ex.stats().blocked, 2u);
+}
+
+TEST(Explorer, ABlockedPlaceIsForgottenAfterTheMemory) {
+  ExplorerConfig c;
+  c.blocked_memory_s = 1.0f;
+  Harness h(c);
+  h.to_follow();
+  use_scene(h, Scene{{}});
+  h.blocked = true;
+  h.step();
+  h.blocked = false;
+  ASSERT_TRUE(h.run_until(State::turn_around, 30.0));
+  ASSERT_TRUE(h.run_until(State::follow, 10.0));
+  h.run(2.0);
+  h.script = nullptr;
+  h.p = Harness::corridor(1.4f);
+  ASSERT_TRUE(h.run_until(State::stop_at_end, 5.0));
+  use_scene(h, Scene{{}});
+  ASSERT_TRUE(h.run_until(State::turn_around, 30.0));
+  ASSERT_TRUE(h.run_until(State::follow, 10.0));
+  h.run(8.0);  // past the place
+  EXPECT_EQ(h.ex.stats().blocked, 1u);
 }
 
 TEST(Explorer, ProbeOrderAlternatesBetweenEnds) {
@@ -729,6 +801,81 @@ TEST(Explorer, OpeningCueSchedulesASideProbeAhead) {
   h2.p = Harness::corridor(30.0f);
   h2.run(10.0);
   EXPECT_EQ(h2.ex.stats().side_probes, 0u);
+}
+
+// The layer stops the edge search of a side advance at the end wall it sees: the search ends
+// there at once (no wait for path_blocked, no back-off), the robot drives back to the centre of
+// what it found open and turns into the opening.
+TEST(Explorer, AStopAtTheSeenWallEndsTheSideAdvanceAtOnce) {
+  bool done = false;
+  for (uint32_t seed = 1; seed <= 8 && !done; ++seed) {
+    ExplorerConfig c;
+    c.seed = seed;
+    Harness h(c);
+    opening_scene(h);
+    h.to_follow();
+    for (int i = 0; i < 3000 && h.odom.x_m < 6.0 && h.ex.state() != State::side_advance; ++i) h.step();
+    if (h.ex.state() != State::side_advance) continue;  // this seed went straight on
+    // Creeping along the axis (the edge search's first step).
+    for (int i = 0; i < 600 && !(h.ex.state() == State::side_advance && h.cmd.v_mps > 0.05f); ++i) h.step();
+    ASSERT_EQ(h.ex.state(), State::side_advance);
+    ASSERT_GT(h.cmd.v_mps, 0.05f);
+    done = true;
+    const auto scene = h.script;
+    h.script = [scene](Harness& hh) {
+      scene(hh);
+      if (std::fabs(wrap_pi(hh.odom.theta_rad)) < 30.0 * kDeg) hh.p.distance_m = 0.5f;  // the end wall
+    };
+    const double x_stop = h.odom.x_m;
+    h.translates = false;
+    h.stopped = true;  // the layer stops the robot at that wall
+    h.step();
+    EXPECT_EQ(h.ex.stats().blocked, 1u) << "reacts at once";
+    h.run(0.5);
+    h.stopped = false;
+    h.translates = true;
+    ASSERT_TRUE(h.run_until(State::turn, 20.0));
+    EXPECT_TRUE(h.saw(State::side_advance, State::turn, Reason::at_opening_centre));
+    EXPECT_FALSE(h.saw(State::side_advance, State::back_off, Reason::path_blocked));
+    EXPECT_LT(h.odom.x_m, x_stop) << "back towards the centre of the open part";
+    ASSERT_TRUE(h.run_until(State::follow, 10.0));
+    EXPECT_NEAR(h.odom.theta_rad, kPi / 2, 6.0 * kDeg);
+    EXPECT_EQ(h.ex.stats().blocked, 1u);
+  }
+  EXPECT_TRUE(done) << "no seed took the opening";
+}
+
+// A stop with the end seen far away may be a person: the explorer waits for path_blocked.
+TEST(Explorer, AStopWithTheEndFarAwayWaitsForTheLayer) {
+  Harness h;
+  h.to_follow();
+  h.stopped = true;
+  h.translates = false;
+  h.inhibited = true;
+  h.run(5.0);
+  EXPECT_EQ(h.ex.state(), State::follow);
+  EXPECT_EQ(h.ex.stats().blocked, 0u);
+  h.blocked = true;
+  h.step();
+  EXPECT_EQ(h.ex.state(), State::back_off);
+  EXPECT_EQ(h.ex.stats().blocked, 1u);
+}
+
+// A stop while following with the end wall seen within blocked_seen_wall_m: that wall.
+TEST(Explorer, AStopAtTheSeenWallWhileFollowingIsAnEndAtOnce) {
+  ExplorerConfig c;
+  c.stop_distance_m = 0.5f;  // the explorer's own end detection would stop later than the layer
+  c.turn_distance_m = 0.4f;
+  c.too_close_m = 0.3f;
+  Harness h(c);
+  h.to_follow();
+  h.p = Harness::corridor(0.8f);
+  h.stopped = true;
+  h.translates = false;
+  h.inhibited = true;
+  h.step();
+  EXPECT_EQ(h.ex.state(), State::back_off);
+  EXPECT_EQ(h.ex.stats().blocked, 1u);
 }
 
 // --- recovery: scan for the corridor --------------------------------------------------------
