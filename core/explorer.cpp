@@ -455,7 +455,7 @@ Command Explorer::follow(const Input& in) {
   // Just after a turn the odometry carries the turn's scale error: the perception leads.
   // (Not after a side probe that went straight on: its turns were odometric and absolute
   // against the axis, and the heading there is often still pulled by the opening beside.)
-  const bool fresh_corridor = !same_corridor && elapsed_s(t) < cfg_.follow_settle_s + cfg_.heading_trust_s;
+  const bool fresh_corridor = !(same_corridor && cfg_.straight_keeps_frame) && elapsed_s(t) < cfg_.follow_settle_s + cfg_.heading_trust_s;
   if (cfg_.fuse_odometry && have_axis_ && !fresh_corridor &&
       !(std::fabs(p.heading_deg - odo_heading_deg()) < cfg_.heading_agree_deg)) {
     // While a cue probe is pending the disagreement is the opening's pull, not an odometric
@@ -748,7 +748,7 @@ void Explorer::update_pose(const Input& in) {
     // Only estimates that agree with odometry within heading_agree_deg pull it.
     const float e = elapsed_s(in.t_us);
     const bool same_corridor = last_reason_ == Reason::go_straight || last_reason_ == Reason::way_ahead_open;
-    const bool fresh_corridor = !same_corridor && e < cfg_.follow_settle_s + cfg_.heading_trust_s;
+    const bool fresh_corridor = !(same_corridor && cfg_.straight_keeps_frame) && e < cfg_.follow_settle_s + cfg_.heading_trust_s;
     if (p.valid && p.heading_valid && std::fabs(p.heading_deg) < 10.0f && e >= cfg_.follow_settle_s &&
         (!have_axis_ || fresh_corridor || std::fabs(p.heading_deg - odo_heading_deg()) < cfg_.heading_agree_deg)) {
       const double axis = th + static_cast<double>(p.heading_deg * kDeg);

@@ -223,6 +223,11 @@ struct ExplorerConfig {
   int heading_resync_frames = 150;    // disagreement lasting this long: trust the perception
   float heading_trust_s = 2.0f;       // after the settle time: perception leads, fast snap
   bool fuse_odometry = true;          // reject headings odometry contradicts (see follow)
+  // After a side probe that went straight on, the odometric frame keeps leading (its turns were
+  // odometric and absolute against the axis, and the perceived heading there is often still
+  // pulled by the opening beside); false: the perception leads for heading_trust_s as after
+  // any turn (the better choice with an unbiased heading, e.g. ground-truth perception).
+  bool straight_keeps_frame = true;
   // Turns.
   float turn_tolerance_deg = 3.0f;
   float turn_gain = 3.0f;             // w per rad of remaining angle

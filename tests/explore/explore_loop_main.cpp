@@ -35,6 +35,7 @@ bool set_field(lrnav::explore::ExplorerConfig& c, const char* kv) {
 #undef I
   if (k == "scan_snap_to_axes") { c.scan_snap_to_axes = i != 0; return true; }
   if (k == "fuse_odometry") { c.fuse_odometry = i != 0; return true; }
+  if (k == "straight_keeps_frame") { c.straight_keeps_frame = i != 0; return true; }
   return false;
 }
 

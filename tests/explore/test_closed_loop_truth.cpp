@@ -32,6 +32,14 @@ TEST_P(TruthLoop, NoCollisionClearanceAndCoverage) {
   lrnav::test::LoopOptions o;
   o.minutes = c.minutes;
   o.seed = c.seed;
+  // Ground-truth perception has no heading pull near openings (so the opening cue that lets
+  // the production configuration probe the sides only every 3 m never fires) and no heading
+  // bias: it runs the explorer's dense-probe configuration, tuned for an unbiased heading.
+  lrnav::explore::ExplorerConfig& e = o.controller.explorer;
+  e.side_probe_interval_m = 1.0f;
+  e.heading_snap_gain = 0.05f;
+  e.probe_align_max_deg = 0.0f;
+  e.straight_keeps_frame = false;
   const lrnav::test::LoopResult r = lrnav::test::run_loop(w, o);
   ASSERT_TRUE(r.error.empty()) << r.error;
   RecordProperty("coverage", std::to_string(r.coverage));
