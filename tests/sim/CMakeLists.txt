@@ -18,6 +18,19 @@ else()
 endif()
 gtest_discover_tests(lrnav_sim_closed_loop_tests DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600 LABELS closed_loop DISABLED ${closed_loop_disabled})
+# The worlds and seeds that meet the targets (four runs, ~6 s of CPU each natively): always
+# run on a native build without sanitizers; under ASan or qemu-user they would take minutes.
+add_executable(lrnav_sim_closed_loop_pass_tests closed_loop.cpp)
+target_compile_definitions(lrnav_sim_closed_loop_pass_tests PRIVATE LRNAV_CLOSED_LOOP_PASSING)
+target_link_libraries(lrnav_sim_closed_loop_pass_tests PRIVATE lrnav_firmware lrnav_test_paths
+  GTest::gtest GTest::gtest_main lrnav_warnings)
+if(NOT CMAKE_CROSSCOMPILING AND NOT LRNAV_SANITIZE)
+  set(closed_loop_pass_disabled FALSE)
+else()
+  set(closed_loop_pass_disabled TRUE)
+endif()
+gtest_discover_tests(lrnav_sim_closed_loop_pass_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 600 LABELS closed_loop DISABLED ${closed_loop_pass_disabled})
 
 # The lrnav sim command line: options, CSV columns, JSON keys, bad input. The script runs the
 # binary directly, so it is registered for host builds only.

@@ -2,8 +2,10 @@
 // Closed loop per world (issue #4 "must show" and its targets): the whole controller with the
 // production perception on the simulated camera and base, 30 simulated minutes per world and
 // seed (about 6 s of CPU each). Asserted, as the issue's targets: no collision, minimum
-// clearance >= 0.15 m, coverage >= 0.80. Registered disabled (LRNAV_SIM_CLOSED_LOOP=OFF) while
-// the explorer does not meet them; docs/simulation.md has the per-world figures.
+// clearance >= 0.15 m, coverage >= 0.80. The cases that meet them run in ctest (native builds
+// without sanitizers: lrnav_sim_closed_loop_pass_tests); the others are registered disabled
+// (LRNAV_SIM_CLOSED_LOOP=OFF) while the explorer does not meet them; docs/simulation.md has
+// the per-world figures.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -57,16 +59,27 @@ TEST_P(ClosedLoop, NoCollisionClearanceAndCoverage) {
                                         << "/" << m.corridors << ", turns " << m.turns;
 }
 
+auto case_name = [](const ::testing::TestParamInfo<Case>& i) {
+  std::string n = i.param.world[0] ? i.param.world : "builtin";
+  return n.substr(0, n.find('.')) + "_seed" + std::to_string(i.param.seed);
+};
 #define LRNAV_WORLD_SEEDS(w) Case{w, 1}, Case{w, 2}, Case{w, 3}
+#ifdef LRNAV_CLOSED_LOOP_PASSING
+// The worlds and seeds that meet all three targets (docs/simulation.md, 2026-12-13 22:20 UTC):
+// registered enabled on native builds without sanitizers (tests/sim/CMakeLists.txt).
+INSTANTIATE_TEST_SUITE_P(Passing, ClosedLoop,
+                         ::testing::Values(LRNAV_WORLD_SEEDS("small_t.toml"), Case{"facing_wall.toml", 2}), case_name);
+#else
+// The rest: minimum clearance (0.06-0.14 m, rotations in place near junction corners) or
+// coverage (55-78 %) still missed on at least one seed; registered disabled unless
+// LRNAV_SIM_CLOSED_LOOP=ON.
 INSTANTIATE_TEST_SUITE_P(Worlds, ClosedLoop,
                          ::testing::Values(LRNAV_WORLD_SEEDS(""), LRNAV_WORLD_SEEDS("narrow_loop.toml"),
-                                           LRNAV_WORLD_SEEDS("wide_plus.toml"), LRNAV_WORLD_SEEDS("facing_wall.toml"),
-                                           LRNAV_WORLD_SEEDS("comb.toml"), LRNAV_WORLD_SEEDS("grid.toml"),
-                                           LRNAV_WORLD_SEEDS("small_t.toml")),
-                         [](const ::testing::TestParamInfo<Case>& i) {
-                           std::string n = i.param.world[0] ? i.param.world : "builtin";
-                           return n.substr(0, n.find('.')) + "_seed" + std::to_string(i.param.seed);
-                         });
+                                           LRNAV_WORLD_SEEDS("wide_plus.toml"), Case{"facing_wall.toml", 1},
+                                           Case{"facing_wall.toml", 3}, LRNAV_WORLD_SEEDS("comb.toml"),
+                                           LRNAV_WORLD_SEEDS("grid.toml")),
+                         case_name);
+#endif
 #undef LRNAV_WORLD_SEEDS
 
 }  // namespace
