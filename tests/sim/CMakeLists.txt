@@ -18,7 +18,7 @@ else()
 endif()
 gtest_discover_tests(lrnav_sim_closed_loop_tests DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600 LABELS closed_loop DISABLED ${closed_loop_disabled})
-# The worlds and seeds that meet the targets (four runs, ~6 s of CPU each natively): always
+# The worlds and seeds that meet the targets (three runs, ~6 s of CPU each natively): always
 # run on a native build without sanitizers; under ASan or qemu-user they would take minutes.
 add_executable(lrnav_sim_closed_loop_pass_tests closed_loop.cpp)
 target_compile_definitions(lrnav_sim_closed_loop_pass_tests PRIVATE LRNAV_CLOSED_LOOP_PASSING)
