@@ -74,7 +74,8 @@ EndWallReading EndWallTtc<W, H>::measure_travel(float d_pred_m, float d_sd_m, fl
     }
   }
   if (best < 0 || !(best_age > 0.0f)) return r;
-  const TtcParams t = window(d, vp_col32, p, horizon_row);
+  TtcParams t = window(d, vp_col32, p, horizon_row);
+  if (p.refine_near_m > 0.0f && d_pred_m < p.refine_near_m && p.refine_near > t.refine) t.refine = p.refine_near;
   last_ttc_ = t;
   last_baseline_s_ = best_age;
   const TtcFit f = fit_ttc(ring_[static_cast<size_t>(best)], ring_[h], t);

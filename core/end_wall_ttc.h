@@ -44,9 +44,18 @@ struct EndWallParams {
   // corridor axis, as in the render set); false: the image centre (the robot moves along
   // its optical axis, turned by its heading).
   bool foe_at_vp = true;
-  float window_sd = 1.0f;  // the window is sized for d_pred + window_sd * d_sd
+  float window_sd = 0.5f;  // the window is sized for d_pred + window_sd * d_sd (was 1; see distance.md)
   int refine = 2;
   float refine_tol = 0.002f;
+  // Near the end (measure_travel with a predicted distance below refine_near_m) up to
+  // refine_near Gauss-Newton steps: each step recovers only part of the expansion the one
+  // before missed (the end wall's edges are blurred over a pixel or two at 32x24), so two
+  // steps left the near readings about 7 % short (too far) and the filter about 1 m high at
+  // 2-4 m (tests/explore/distance_drive; docs/algorithms/distance.md). Far away the
+  // expansions are small and the extra steps would only fit noise. refine_near_m 0 = off.
+  // (The steps stop early at refine_tol, so converged fits cost no more.)
+  int refine_near = 6;
+  float refine_near_m = 12.0f;
   float min_mean_g2 = 4.0f;
   // Baselines by travelled distance (push() with travel, measure_travel()): the history
   // keeps frames at least push_spacing_m of travel apart (0.1 m is the render set's frame

@@ -156,5 +156,55 @@ TEST(EndWallTtc, TravelHistoryNeedsTravel) {
   EXPECT_FALSE(ew.measure_travel(4.9f, 0.0f, std::numeric_limits<float>::quiet_NaN(), p).valid);
 }
 
+
+// An end wall z metres ahead as the simulator renders it at 32x24: a uniform rectangle
+// (1 m either side, 1.85 m above and 0.45 m below the camera, f = 30.1 px) on a darker
+// surround, each pixel the area-weighted mix of the two (edges blurred over a pixel), plus
+// a faint texture on the wall. Its only strong gradients are its edges.
+Frame32 end_wall_at(double z) {
+  Frame32 f;
+  const double k = 30.1 / z;
+  const double x0 = 15.5 - k * 1.0, x1 = 15.5 + k * 1.0, y0 = 11.5 - k * 1.85, y1 = 11.5 + k * 0.45;
+  const Frame32 tex = zoomed_pattern<32, 24>(10.0 / z);
+  auto overlap = [](double a0, double a1, double b0, double b1) { return std::fmax(0.0, std::fmin(a1, b1) - std::fmax(a0, b0)); };
+  for (int j = 0; j < 24; ++j)
+    for (int i = 0; i < 32; ++i) {
+      const double a = overlap(i - 0.5, i + 0.5, x0, x1) * overlap(j - 0.5, j + 0.5, y0, y1);
+      const double wall = 150.0 + 0.1 * (tex.at(i, j) - 128.0);
+      f.at(i, j) = static_cast<uint8_t>(std::lround(70.0 + a * (wall - 70.0)));
+    }
+  return f;
+}
+
+// Near the end (a predicted distance below refine_near_m) the fit takes up to refine_near
+// Gauss-Newton steps, farther away refine; either way an end wall's reading is its distance.
+// (On this clean synthetic wall two steps already converge; on the simulator's frames they
+// left the near readings about 7 % far: docs/algorithms/distance.md, tests/explore/distance_drive.)
+TEST(EndWallTtc, NearTheEndTheFitTakesMoreRefinementSteps) {
+  static EndWallTtc<32, 24> ew;
+  EndWallParams near_on;
+  near_on.refine_near_m = 5.0f;
+  EndWallParams near_off = near_on;
+  near_off.refine_near_m = 0.0f;
+  ASSERT_GT(near_on.refine_near, near_on.refine);
+  for (const double z : {2.0, 3.0, 4.5, 7.0}) {
+    ew.reset();
+    const double b = std::fmax(0.1, 0.05 * z);  // about the baseline measure_travel picks
+    ew.push(end_wall_at(z + b), 0, 0.0f, near_on);
+    ew.push(end_wall_at(z), 300000, static_cast<float>(b), near_on);
+    const EndWallReading on = ew.measure_travel(static_cast<float>(z), 0.0f, 15.5f, near_on);
+    const int steps_on = ew.last_window().refine;
+    const EndWallReading off = ew.measure_travel(static_cast<float>(z), 0.0f, 15.5f, near_off);
+    const int steps_off = ew.last_window().refine;
+    ASSERT_TRUE(on.valid && off.valid) << z;
+    EXPECT_EQ(steps_on, z < 5.0 ? near_on.refine_near : near_on.refine) << z;
+    EXPECT_EQ(steps_off, near_on.refine) << z;
+    EXPECT_NEAR(on.distance_m(), z, 0.12 * z) << z;
+    // More steps never move a converged fit away from the truth.
+    const double e_true = on.baseline_m / z;
+    EXPECT_LE(std::fabs(on.expansion - e_true), std::fabs(off.expansion - e_true) + 1e-4) << z;
+  }
+}
+
 }  // namespace
 }  // namespace lrnav

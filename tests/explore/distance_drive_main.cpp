@@ -4,7 +4,8 @@
 //   distance_drive [WORLD.toml|builtin ...] [key=value ...] [-csv FILE]
 // keys: rate_hz speed_mps side_probe_m yaw_wobble_deg odom_scale seed gate (0/1), and the
 // perception's distance settings: ttc_by_travel (0/1) ttc_correlation valid_sd valid_rel et_noise
-// expansion push_spacing_m min_baseline_m max_baseline_m window_sd window_scale refine
+// expansion push_spacing_m min_baseline_m max_baseline_m max_baseline_s window_sd window_scale refine
+// refine_near refine_near_m
 // Prints per world and in total: drives, real/false ends, and per bin of true distance the
 // median bias, median relative error, 10th percentile of estimate/truth and the share < 2 m.
 #include <cstdio>
@@ -44,9 +45,12 @@ bool set_option(lrnav::test::DriveOptions& o, const char* kv) {
   else if (k == "push_spacing_m") o.perception.end_wall.push_spacing_m = f;
   else if (k == "min_baseline_m") o.perception.end_wall.min_baseline_m = f;
   else if (k == "max_baseline_m") o.perception.end_wall.max_baseline_m = f;
+  else if (k == "max_baseline_s") o.perception.end_wall.max_baseline_s = f;
   else if (k == "window_sd") o.perception.end_wall.window_sd = f;
   else if (k == "window_scale") o.perception.end_wall.window_scale = f;
   else if (k == "refine") o.perception.end_wall.refine = static_cast<int>(v);
+  else if (k == "refine_near") o.perception.end_wall.refine_near = static_cast<int>(v);
+  else if (k == "refine_near_m") o.perception.end_wall.refine_near_m = f;
   else return false;
   return true;
 }
