@@ -139,6 +139,7 @@ Status validate(const ExplorerConfig& c, const char** why) {
   else if (!in(c.back_off_m, 0.0f, 2.0f)) w = "back_off_m must be 0..2";
   else if (!in(c.back_off_speed_mps, 0.01f, c.max_speed_mps)) w = "back_off_speed_mps must be 0.01..max_speed_mps";
   else if (!in(c.back_off_timeout_s, 0.1f, 60.0f)) w = "back_off_timeout_s must be 0.1..60";
+  else if (!in(c.room_back_off_m, 0.0f, 2.0f)) w = "room_back_off_m must be 0..2";
   else if (!in(c.startup_timeout_s, 0.1f, 600.0f)) w = "startup_timeout_s must be 0.1..600";
   else if (c.startup_valid_frames < 1 || c.startup_valid_frames > 1000) w = "startup_valid_frames must be 1..1000";
   if (why != nullptr) *why = w != nullptr ? w : "";
@@ -747,11 +748,53 @@ int Explorer::choose_direction(const Place& pl, int fwd) {
   return best[(rng_ >> 16) % static_cast<uint32_t>(nb)];
 }
 
+// A side probe turns in place twice; too near a wall (a junction's corner, or off the centre
+// line) the footprint's corners would sweep within a few centimetres of it (issue 4: minimum
+// clearance 0.15 m). Then the probe point is passed on: the robot keeps following (and
+// centring), and probes as soon as there is room; travelled_ keeps counting, so it is the
+// next tick with room.
+bool Explorer::room_for_side_probe(const Input& in) {
+  if (in.room_to_rotate) {
+    probe_deferred_ = false;
+    return true;
+  }
+  if (!probe_deferred_) ++stats_.probes_deferred;  // once per probe point
+  probe_deferred_ = true;
+  return false;
+}
+
+// At an end stop, before the probe's turns in place: while the safety layer finds no room
+// to turn (a corner beside or ahead of the footprint) and at most room_back_off_m, reverse
+// straight (the safety layer checks the rear). True while reversing (c is the command); the
+// stop's timer restarts when it ends, so the probe starts from standstill. Once per stop.
+bool Explorer::make_room(const Input& in, Command& c) {
+  if (!room_active_) {
+    if (room_done_ || in.room_to_rotate || cfg_.room_back_off_m <= 0.0f) return false;
+    room_active_ = true;
+    room_x_ = in.odom.x_m;
+    room_y_ = in.odom.y_m;
+    room_t0_us_ = in.t_us;
+    ++stats_.room_back_offs;
+  }
+  const double dx = in.odom.x_m - room_x_, dy = in.odom.y_m - room_y_;
+  const float age = static_cast<float>(static_cast<double>(in.t_us - room_t0_us_) * 1e-6);
+  if (in.room_to_rotate || std::sqrt(dx * dx + dy * dy) >= static_cast<double>(cfg_.room_back_off_m) ||
+      age > cfg_.back_off_timeout_s) {
+    room_active_ = false;
+    room_done_ = true;
+    state_t0_us_ = in.t_us;
+    return false;
+  }
+  c = {-cfg_.back_off_speed_mps, 0.0f};
+  return true;
+}
+
 bool Explorer::side_probe_point(const Input& in) {
   const Percept& p = in.percept;
   if (cfg_.side_probe_interval_m <= 0.0f) return false;
   if (p.distance_valid && p.distance_m < cfg_.side_probe_min_end_m && !ahead_open()) return false;
   if (travelled_ < static_cast<double>(cfg_.side_probe_interval_m)) return false;
+  if (!room_for_side_probe(in)) return false;
   travelled_ = 0.0;
   // Probed here before and both sides were walls: no need to stop again.
   const int k = find_place(est_x_, est_y_, static_cast<double>(cfg_.side_memory_radius_m), false);
@@ -892,7 +935,9 @@ Command Explorer::step(const Input& in) {
       const float e = elapsed_s(t);
       const bool still = std::fabs(in.odom.v_mps) < cfg_.stopped_speed_mps &&
                          std::fabs(in.odom.w_radps) < 3.0f * kDeg && std::fabs(cmd_.v_mps) < 1e-3f;
-      if ((still && e >= 0.3f) || e > cfg_.stop_timeout_s) {
+      if (room_active_ || (still && e >= 0.3f) || e > cfg_.stop_timeout_s) {
+        if (make_room(in, c)) break;
+        if (!((still && elapsed_s(t) >= 0.3f) || elapsed_s(t) > cfg_.stop_timeout_s)) break;  // after it: stop again
         const float h_ahead = sample_n_ > 0 ? sample_sum_ / static_cast<float>(sample_n_) : p.entropy;
         if (!blocked_stop_ && last_reason_ != Reason::started_at_end && cfg_.open_ahead_drop_bits > 0.0f &&
             has_ahead_ref_ && h_ahead >= h_ahead_ref_ - cfg_.open_ahead_drop_bits) {
@@ -1114,11 +1159,12 @@ Command Explorer::step(const Input& in) {
       stall_since_us_ = -1;
     }
   }
-  if ((state_ == State::stop_at_end || state_ == State::side_stop) && state_t0_us_ == t) {
+  if ((state_ == State::stop_at_end || state_ == State::side_stop) && state_t0_us_ == t && !room_done_) {
     sample_sum_ = 0.0f;  // entering the stop: start sampling the end wall
     sample_n_ = 0;
   }
-  if (state_ == State::recover || state_ == State::stop_at_end || state_ == State::side_stop ||
+  if (state_ != State::stop_at_end) room_active_ = room_done_ = false;  // make_room: once per stop
+  if (state_ == State::recover || (state_ == State::stop_at_end && !room_active_) || state_ == State::side_stop ||
       state_ == State::startup)
     c = {};
   cmd_ = limit(c, dt);

@@ -101,6 +101,10 @@ struct Input {
   bool base_stalled = false;   // stall or bumper bits from the base
   bool motion_inhibited = false;  // the watchdog holds the base: no stall detection
   bool path_blocked = false;      // the safety layer has held a protective stop too long
+  // The robot can turn in place without its corners coming near a wall (the controller asks
+  // the safety layer, SafetyLayer::room_to_rotate; true without sonars). No side probe
+  // starts without it (room_for_side_probe).
+  bool room_to_rotate = true;
 };
 
 struct Command {
@@ -221,6 +225,10 @@ struct ExplorerConfig {
   float back_off_m = 0.25f;
   float back_off_speed_mps = 0.10f;
   float back_off_timeout_s = 4.0f;
+  // At an end stop without room to turn in place (Input::room_to_rotate false: a junction's
+  // corner beside or ahead of the footprint), reverse up to this far (back_off_speed_mps,
+  // back_off_timeout_s) before the probe's turns; 0 = off (make_room).
+  float room_back_off_m = 0.4f;
   float startup_timeout_s = 3.0f;
   int startup_valid_frames = 5;
   // Optional junction classifier.
@@ -252,6 +260,8 @@ struct ExplorerStats {
   uint32_t heading_outliers = 0;     // follow frames steered on odometry instead
   uint32_t blocked = 0;              // ways ahead the safety layer reported blocked
   uint32_t false_ends = 0;           // short distances not taken as an end: the way ahead is open
+  uint32_t probes_deferred = 0;      // side-probe points passed on: no room to turn in place
+  uint32_t room_back_offs = 0;       // end stops that reversed for room to turn (make_room)
   uint32_t state_entries[kStateCount] = {};
 };
 
@@ -313,6 +323,12 @@ class Explorer {
   int find_place(double x, double y, double radius, bool with_open) const;
   int choose_direction(const Place& pl, int fwd);
   bool side_probe_point(const Input& in);
+  [[nodiscard]] bool room_for_side_probe(const Input& in);
+  bool make_room(const Input& in, Command& c);
+  bool room_active_ = false;   // make_room: reversing for room to turn
+  bool room_done_ = false;     // ... done at this stop
+  double room_x_ = 0.0, room_y_ = 0.0;
+  int64_t room_t0_us_ = 0;
   void finish_side_probe(const Input& in, float h);
 
   ExplorerConfig cfg_{};
@@ -400,6 +416,7 @@ class Explorer {
   int disagree_frames_ = 0;
   double odo_x_ = 0.0, odo_y_ = 0.0;
   double travelled_ = 0.0;     // along the corridor since the last probe point or turn
+  bool probe_deferred_ = false;  // the current probe point waits for room to turn
   bool mid_probe_ = false;     // the probe states serve a side probe (not an end)
   float h_axis_ = 0.0f;        // entropy facing along the corridor at the probe point
   int place_ = -1;             // memory entry of the current probe point

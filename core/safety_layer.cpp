@@ -148,6 +148,16 @@ float SafetyLayer::free_distance(const SafetyInput& in, SafetyReason& reason) co
   return best;
 }
 
+bool SafetyLayer::room_to_rotate(const SafetyInput& in, float margin_m) const {
+  std::array<Obstacle, kSafetyMaxSonars * 3 + 1> obs{};
+  const int n = collect_obstacles(in, 0.0f, obs);
+  const float hl = cfg_.footprint_length_m * 0.5f, hw = cfg_.footprint_width_m * 0.5f;
+  const float r = std::sqrt(hl * hl + hw * hw) + (std::isfinite(margin_m) ? std::max(0.0f, margin_m) : 0.0f);
+  for (int i = 0; i < n; ++i)
+    if (obs[i].x * obs[i].x + obs[i].y * obs[i].y < r * r) return false;
+  return true;
+}
+
 uint32_t SafetyLayer::interventions() const {
   uint32_t n = 0;
   for (uint32_t c : counts_) n += c;

@@ -96,6 +96,13 @@ class SafetyLayer {
     return stopped_since_us_ >= 0 && now_us - stopped_since_us_ >= cfg_.blocked_after_us;
   }
   uint32_t blocked_episodes() const { return blocked_; }
+  // A query, no effect on filter(): whether the robot could turn in place by any angle with
+  // every obstacle point (sonar echoes, stale transducers) at least margin_m outside the
+  // circle its footprint's corners sweep. Rotating a 0.50 x 0.49 m footprint brings its
+  // corners 0.105 m nearer to a wall alongside than its side, so a turn started 0.2 m from
+  // a wall passes within 0.1 m of it (issue 4: the explorer starts no side probe without
+  // room; filter() itself still checks only the commanded 45 degrees with turn_margin_m).
+  bool room_to_rotate(const SafetyInput& in, float margin_m) const;
   SafetyAction last_action() const { return last_action_; }
   // Events since the last drain, oldest first; at most kEventCapacity are kept.
   static constexpr int kEventCapacity = 16;

@@ -53,6 +53,7 @@ Status validate(const ControllerConfig& c, const char** why) {
     w = "invalid_rotate_max_s must be 0..3600";
   else if (!(c.invalid_reverse_mps >= 0.0f && c.invalid_reverse_mps <= 0.5f))
     w = "invalid_reverse_mps must be 0..0.5";
+  else if (!(c.rotate_room_m >= 0.0f && c.rotate_room_m <= 1.0f)) w = "rotate_room_m must be 0..1";
   else if (!(c.safety.stop_distance_m >= 0.05f && c.safety.stop_distance_m <= 3.0f))
     w = "safety.stop_distance_m must be 0.05..3";
   else if (!(c.safety.slow_distance_m > c.safety.stop_distance_m && c.safety.slow_distance_m <= 5.0f))
@@ -244,6 +245,13 @@ void Controller::run_explorer(int64_t now_us) {
   in.base_stalled = (tel_.faults & fault_base_stall) != 0;
   in.motion_inhibited = !tel_.motion_allowed;
   in.path_blocked = tel_.path_blocked;
+  if (n_sonars_ > 0) {
+    SafetyInput si;
+    si.t_us = now_us;
+    si.n_sonars = n_sonars_;
+    si.sonar = sonar_;
+    in.room_to_rotate = safety_.room_to_rotate(si, cfg_.rotate_room_m);
+  }
   tel_.explorer_cmd = explorer_.step(in);
   explore::Transition tr;
   while (explorer_.pop_transition(tr)) {

@@ -73,6 +73,10 @@ struct ControllerConfig {
   float battery_ok_v = 11.5f;
   explore::ExplorerConfig explorer{};
   lrnav::SafetyConfig safety{};         // require_sonar is set from the base at start()
+  // Clearance (m, from the circle the footprint's corners sweep to the nearest sonar echo)
+  // the explorer needs to start a side probe's turns in place (explore::Input::room_to_rotate;
+  // issue 4's 0.15 m minimum clearance plus 0.02 m for the echo's position in its cone).
+  float rotate_room_m = 0.17f;
   ObstacleCueConfig cue{};
   bool vision_cue = true;               // false: sonars only
 };

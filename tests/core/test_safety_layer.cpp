@@ -233,5 +233,34 @@ TEST_F(Safety, NonFiniteCommandsBecomeZeroAndSpeedIsClamped) {
   EXPECT_FLOAT_EQ(o.v_mps, cfg.max_speed_mps);
 }
 
+
+// room_to_rotate: a wall alongside (the left side transducers 0 and 15, at y = 0.136 m,
+// reading the distance to it) leaves room to turn in place only when it is beyond the circle
+// the corners sweep (0.350 m from the centre) plus the margin; a stale transducer is an
+// obstacle at the robot; the query changes nothing in filter().
+TEST_F(Safety, RoomToRotateNeedsTheCornerCircleClearOfWalls) {
+  const float corner = std::sqrt(0.25f * 0.25f + 0.245f * 0.245f);
+  auto wall_left = [](float y_wall) {
+    SafetyInput in = clear_input(1000, 0.0f, 0.0f);
+    for (int i : {0, 15}) in.sonar[i].range_m = y_wall - 0.136f;
+    return in;
+  };
+  EXPECT_TRUE(layer.room_to_rotate(clear_input(1000, 0, 0), 0.17f));
+  // Side clearance 0.2 m (wall at y = 0.445 m): the footprint's side is clear, its corners not.
+  EXPECT_FALSE(layer.room_to_rotate(wall_left(0.445f), 0.17f));
+  EXPECT_TRUE(layer.room_to_rotate(wall_left(0.445f), 0.05f));
+  EXPECT_FALSE(layer.room_to_rotate(wall_left(corner + 0.15f), 0.17f));
+  EXPECT_TRUE(layer.room_to_rotate(wall_left(corner + 0.20f), 0.17f));
+  // Negative or non-finite margins count as 0.
+  EXPECT_FALSE(layer.room_to_rotate(wall_left(corner - 0.01f), -1.0f));
+  EXPECT_FALSE(layer.room_to_rotate(wall_left(corner - 0.01f), std::nanf("")));
+  SafetyInput stale = clear_input(2'000'000, 0, 0);
+  stale.sonar[7].t_us = 1000;  // silent for 2 s
+  EXPECT_FALSE(layer.room_to_rotate(stale, 0.0f));
+  const SafetyOutput o = layer.filter(clear_input(1000, 0.4f, 0.0f));
+  EXPECT_EQ(o.action, SafetyAction::pass);
+  EXPECT_EQ(layer.interventions(), 0u);
+}
+
 }  // namespace
 }  // namespace lrnav

@@ -39,6 +39,7 @@ struct Harness {
   bool stalled = false;
   bool inhibited = false;
   bool blocked = false;   // the safety layer's lasting protective stop
+  bool room = true;       // the safety layer's room_to_rotate
   bool rotates = true;    // the base obeys w
   bool translates = true; // the base obeys v
   Command cmd;
@@ -69,6 +70,7 @@ struct Harness {
     in.base_stalled = stalled;
     in.motion_inhibited = inhibited;
     in.path_blocked = blocked;
+    in.room_to_rotate = room;
     cmd = ex.step(in);
     const double s = static_cast<double>(dt) * 1e-6;
     odom.v_mps = translates ? cmd.v_mps : 0.0f;
@@ -451,6 +453,52 @@ TEST(Explorer, StopThenFirstSideOpenTurnsLeft) {
   EXPECT_EQ(h.ex.stats().turns, 1u);
 }
 
+// At an end stop without room to turn in place the robot reverses straight (at most
+// room_back_off_m, or until there is room), stops again, then probes; with room it does not.
+TEST(Explorer, EndStopWithoutRoomBacksOffBeforeTheProbe) {
+  Harness h;
+  to_end(h);
+  use_scene(h, Scene{{kPi / 2}});
+  h.room = false;
+  const double x_stop = h.odom.x_m;
+  double x_min = x_stop;
+  bool probed = false;
+  for (int i = 0; i < 300 && !probed; ++i) {
+    h.step();
+    x_min = std::fmin(x_min, h.odom.x_m);
+    EXPECT_GE(h.cmd.v_mps, -h.cfg.back_off_speed_mps - 1e-6f);
+    if (h.ex.state() == State::stop_at_end) {
+      EXPECT_EQ(h.cmd.w_radps, 0.0f);  // straight back
+    }
+    probed = h.ex.state() == State::probe_first;
+  }
+  ASSERT_TRUE(probed);
+  EXPECT_TRUE(h.saw(State::stop_at_end, State::probe_first, Reason::stopped));
+  EXPECT_NEAR(x_stop - x_min, static_cast<double>(h.cfg.room_back_off_m), 0.03);
+  EXPECT_EQ(h.ex.stats().room_back_offs, 1u);
+  // It stopped before turning.
+  EXPECT_LT(std::fabs(h.odom.v_mps), h.cfg.stopped_speed_mps + 1e-6f);
+
+  Harness g;  // with room: no back-off
+  to_end(g);
+  use_scene(g, Scene{{kPi / 2}});
+  const double xs = g.odom.x_m;
+  ASSERT_TRUE(g.run_until(State::probe_first, g.cfg.stop_timeout_s + 0.5));
+  EXPECT_NEAR(g.odom.x_m, xs, 0.05);
+  EXPECT_EQ(g.ex.stats().room_back_offs, 0u);
+
+  ExplorerConfig c;  // room regained while reversing: stops reversing at once
+  Harness r(c);
+  to_end(r);
+  use_scene(r, Scene{{kPi / 2}});
+  r.room = false;
+  const double xr = r.odom.x_m;
+  for (int i = 0; i < 300 && r.odom.x_m > xr - 0.1; ++i) r.step();
+  r.room = true;
+  ASSERT_TRUE(r.run_until(State::probe_first, r.cfg.stop_timeout_s + 1.0));
+  EXPECT_GT(r.odom.x_m, xr - 0.2);
+}
+
 TEST(Explorer, FirstSideClosedThenSecondSideOpenTurnsRight) {
   Harness h;
   to_end(h);
@@ -625,6 +673,27 @@ TEST(Explorer, SideProbeStopsProbesBothSidesAndGoesStraightAtWalls) {
   EXPECT_TRUE(h.saw(State::turn, State::follow, Reason::go_straight));
   EXPECT_NEAR(h.odom.theta_rad, 0.0, 5.0 * kDeg);
   EXPECT_GE(h.ex.stats().side_probes, 1u);
+}
+
+// Too near a wall to turn in place (SafetyLayer::room_to_rotate): the probe point is passed
+// on, the robot keeps following, and it probes as soon as there is room.
+TEST(Explorer, SideProbeWaitsForRoomToTurn) {
+  Harness h;
+  opening_scene(h);
+  h.to_follow();
+  h.room = false;
+  for (int i = 0; i < 300; ++i) {  // 10 s: several probe intervals at full speed
+    h.step();
+    ASSERT_NE(h.ex.state(), State::side_stop) << "probed without room at x = " << h.odom.x_m;
+  }
+  EXPECT_EQ(h.ex.state(), State::follow);
+  EXPECT_GT(h.odom.x_m, 2.0 * static_cast<double>(h.cfg.side_probe_interval_m));
+  EXPECT_EQ(h.ex.stats().side_probes, 0u);
+  EXPECT_EQ(h.ex.stats().probes_deferred, 1u);  // one deferred probe point, counted once
+  h.room = true;
+  ASSERT_TRUE(h.run_until(State::side_stop, 0.2));  // the next tick with room
+  EXPECT_TRUE(h.saw(State::follow, State::side_stop, Reason::probe_point));
+  EXPECT_EQ(h.ex.stats().side_probes, 1u);
 }
 
 TEST(Explorer, SideProbeTakesAnOpeningAtItsCentreOrGoesOn) {
