@@ -65,6 +65,8 @@ Status validate(const ControllerConfig& c, const char** why) {
     w = "safety.sonar_stale_us must be 10000..5000000";
   else if (c.safety.ring_stale_us < 10000 || c.safety.ring_stale_us > 5000000)
     w = "safety.ring_stale_us must be 10000..5000000";
+  else if (c.safety.sonar_memory_us < 0 || c.safety.sonar_memory_us > 5000000)
+    w = "safety.sonar_memory_us must be 0..5000000";
   else if (c.safety.clear_hold_us < 0 || c.safety.clear_hold_us > 60000000)
     w = "safety.clear_hold_us must be 0..60000000";
   else if (c.safety.blocked_after_us < 100000 || c.safety.blocked_after_us > 600000000)
@@ -243,7 +245,11 @@ void Controller::run_explorer(int64_t now_us) {
   in.odom.x_m = o.x_m;
   in.odom.y_m = o.y_m;
   in.base_stalled = (tel_.faults & fault_base_stall) != 0;
-  in.motion_inhibited = !tel_.motion_allowed;
+  // A protective stop is no stall: the explorer waits for path_blocked (the layer's bounded
+  // wait for something that moves to pass) instead of backing off after stall_time_s.
+  const bool layer_stops = tel_.safety.action == SafetyAction::stop || tel_.safety.action == SafetyAction::hold;
+  in.motion_inhibited = !tel_.motion_allowed || layer_stops;
+  in.path_stopped = layer_stops && tel_.safety.reason != SafetyReason::starting;
   in.path_blocked = tel_.path_blocked;
   if (n_sonars_ > 0) {
     SafetyInput si;
@@ -337,6 +343,13 @@ void Controller::run_watchdog(int64_t now_us) {
   si.vision_valid = cfg_.vision_cue && tel_.cue.valid && last_cue_us_ >= 0 &&
                     now_us - last_cue_us_ <= cfg_.perception_timeout_us;
   si.vision_free_m = tel_.cue.detected ? tel_.cue.free_m : safety_.config().lookahead_m + 1.0f;
+  // Odometry places each sonar reading where it was taken (the echo model's memory).
+  si.odom_valid = tel_.odom.t_us > 0 && std::isfinite(tel_.odom.x_m) && std::isfinite(tel_.odom.y_m) &&
+                  std::isfinite(tel_.odom.theta_rad);
+  si.odom_x_m = tel_.odom.x_m;
+  si.odom_y_m = tel_.odom.y_m;
+  si.odom_theta_rad = tel_.odom.theta_rad;
+  si.odom_t_us = tel_.odom.t_us;
   const SafetyOutput so = safety_.filter(si);
   tel_.safety = so;
   c.v_mps = so.v_mps;
