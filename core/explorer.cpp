@@ -68,6 +68,8 @@ const char* reason_name(Reason r) {
     case Reason::at_opening_centre: return "at_opening_centre";
     case Reason::path_blocked: return "path_blocked";
     case Reason::way_ahead_open: return "way_ahead_open";
+    case Reason::turn_blocked: return "turn_blocked";
+    case Reason::opening_cue: return "opening_cue";
   }
   return "unknown";
 }
@@ -123,6 +125,9 @@ Status validate(const ExplorerConfig& c, const char** why) {
   else if (!in(c.side_edge_timeout_s, 1.0f, 600.0f)) w = "side_edge_timeout_s must be 1..600";
   else if (!in(c.side_advance_m, 0.0f, 5.0f)) w = "side_advance_m must be 0..5";
   else if (!in(c.side_memory_radius_m, 0.0f, 5.0f)) w = "side_memory_radius_m must be 0..5";
+  else if (c.side_cue_frames < 0 || c.side_cue_frames > 1000) w = "side_cue_frames must be 0..1000";
+  else if (!in(c.side_cue_ahead_m, 0.0f, 10.0f)) w = "side_cue_ahead_m must be 0..10";
+  else if (!in(c.probe_align_max_deg, 0.0f, 45.0f)) w = "probe_align_max_deg must be 0..45";
   else if (!in(c.heading_snap_gain, 0.0f, 1.0f)) w = "heading_snap_gain must be 0..1";
   else if (!in(c.heading_agree_deg, 0.5f, 45.0f)) w = "heading_agree_deg must be 0.5..45";
   else if (!in(c.heading_trust_s, 0.0f, 30.0f)) w = "heading_trust_s must be 0..30";
@@ -139,6 +144,7 @@ Status validate(const ExplorerConfig& c, const char** why) {
   else if (!in(c.back_off_m, 0.0f, 2.0f)) w = "back_off_m must be 0..2";
   else if (!in(c.back_off_speed_mps, 0.01f, c.max_speed_mps)) w = "back_off_speed_mps must be 0.01..max_speed_mps";
   else if (!in(c.back_off_timeout_s, 0.1f, 60.0f)) w = "back_off_timeout_s must be 0.1..60";
+  else if (!in(c.room_back_off_m, 0.0f, 2.0f)) w = "room_back_off_m must be 0..2";
   else if (!in(c.blocked_back_off_m, 0.0f, 2.0f)) w = "blocked_back_off_m must be 0..2";
   else if (!in(c.blocked_memory_s, 0.0f, 3600.0f)) w = "blocked_memory_s must be 0..3600";
   else if (!in(c.blocked_radius_m, 0.1f, 10.0f)) w = "blocked_radius_m must be 0.1..10";
@@ -176,6 +182,7 @@ void Explorer::reset(int64_t t_us) {
   h_open_max_ = 0.0f;
   h_corridor_ = h_wall_ = 0.0f;
   from_stall_ = false;
+  from_blocked_turn_ = false;
   blocked_stop_ = false;
   blocked_at_ = {};
   blocked_next_ = 0;
@@ -190,6 +197,10 @@ void Explorer::reset(int64_t t_us) {
   agree_frames_ = disagree_frames_ = 0;
   have_theta_ = false;
   travelled_ = 0.0;
+  path_m_ = 0.0;
+  cue_at_m_ = -1.0;
+  probe_gap_m_ = 0.0;
+  cue_probe_ = false;
   mid_probe_ = false;
   prev_open_ = this_open_ = 0;
   n_places_ = 0;
@@ -271,6 +282,7 @@ void Explorer::enter(State s, Reason r, int64_t t_us) {
     // it came from (rotating in place near its corners risks the footprint).
     travelled_ = same_corridor ? 0.0 : -static_cast<double>(cfg_.side_probe_first_m);
     if (!same_corridor) {
+      cue_at_m_ = -1.0;         // a cue seen in the last corridor does not apply here
       corridor_fresh_ = true;   // the next settled sample restarts the corridor entropy
       prev_open_ = 0;
       reset_lateral();          // a new corridor: its centre line is unknown
@@ -278,7 +290,12 @@ void Explorer::enter(State s, Reason r, int64_t t_us) {
     close_frames_ = 0;
     mid_probe_ = false;
   }
-  if (s == State::recover) ++stats_.recoveries;
+  if (s == State::recover) {
+    ++stats_.recoveries;
+    // A turn or scan that timed out was (in the closed loop) almost always held by the safety
+    // layer next to a wall: scanning again on the spot times out again. Reverse first.
+    if (r == Reason::turn_timeout) from_blocked_turn_ = true;
+  }
 }
 
 float Explorer::elapsed_s(int64_t t_us) const {
@@ -437,10 +454,14 @@ Command Explorer::follow(const Input& in) {
   // frame aligned (update_pose).
   float heading_deg = p.heading_deg;
   // Just after a turn the odometry carries the turn's scale error: the perception leads.
-  const bool fresh_corridor = elapsed_s(t) < cfg_.follow_settle_s + cfg_.heading_trust_s;
+  // (Not after a side probe that went straight on: its turns were odometric and absolute
+  // against the axis, and the heading there is often still pulled by the opening beside.)
+  const bool fresh_corridor = !(same_corridor && cfg_.straight_keeps_frame) && elapsed_s(t) < cfg_.follow_settle_s + cfg_.heading_trust_s;
   if (cfg_.fuse_odometry && have_axis_ && !fresh_corridor &&
       !(std::fabs(p.heading_deg - odo_heading_deg()) < cfg_.heading_agree_deg)) {
-    if (++disagree_frames_ > cfg_.heading_resync_frames) {
+    // While a cue probe is pending the disagreement is the opening's pull, not an odometric
+    // error: no re-sync (it would steer the robot diagonally into the opening).
+    if (++disagree_frames_ > cfg_.heading_resync_frames && cue_at_m_ < 0.0) {
       // A lasting disagreement: the odometric frame is wrong, not the perception. Re-sync.
       theta_off_ = wrap_pi(theta_off_ + static_cast<double>((odo_heading_deg() - p.heading_deg) * kDeg));
       disagree_frames_ = 0;
@@ -451,6 +472,10 @@ Command Explorer::follow(const Input& in) {
   } else {
     disagree_frames_ = 0;
   }
+  // The heading pulled sideways: an opening lies ahead. Probe when the robot is beside it.
+  if (cfg_.side_probe_interval_m > 0.0f && cfg_.side_cue_frames > 0 && disagree_frames_ == cfg_.side_cue_frames &&
+      cue_at_m_ < 0.0)
+    cue_at_m_ = path_m_ + static_cast<double>(cfg_.side_cue_ahead_m);
   const float err_deg = heading_deg - target_deg;
   Command c;
   c.w_radps = cfg_.heading_gain * err_deg * kDeg;  // turned right -> turn left (CCW)
@@ -684,6 +709,13 @@ float Explorer::odo_heading_deg() const {
   return static_cast<float>(wrap_pi(axis - th) / static_cast<double>(kDeg));  // > 0: right of the axis
 }
 
+double Explorer::axis_correction() const {
+  if (!have_axis_ || cfg_.probe_align_max_deg <= 0.0f) return 0.0;
+  const double c = static_cast<double>(odo_heading_deg() * kDeg);  // > 0: right of the axis -> CCW
+  const double m = static_cast<double>(cfg_.probe_align_max_deg * kDeg);
+  return c > m ? m : (c < -m ? -m : c);
+}
+
 int Explorer::dir_index(double theta) const {
   const long k = std::lround(theta / (kPi / 2.0));
   return static_cast<int>(((k % 4) + 4) % 4);
@@ -711,11 +743,13 @@ void Explorer::update_pose(const Input& in) {
   update_lateral(lin, ds, perc_heading ? p.heading_deg : odo_heading_deg());
   if (state_ == State::follow) {
     travelled_ += std::fabs(ds);
+    path_m_ += std::fabs(ds);
     follow_s_ += ds;
     // Corridors meet at right angles: pull the odometric heading onto the nearest axis.
     // Only estimates that agree with odometry within heading_agree_deg pull it.
     const float e = elapsed_s(in.t_us);
-    const bool fresh_corridor = e < cfg_.follow_settle_s + cfg_.heading_trust_s;
+    const bool same_corridor = last_reason_ == Reason::go_straight || last_reason_ == Reason::way_ahead_open;
+    const bool fresh_corridor = !(same_corridor && cfg_.straight_keeps_frame) && e < cfg_.follow_settle_s + cfg_.heading_trust_s;
     if (p.valid && p.heading_valid && std::fabs(p.heading_deg) < 10.0f && e >= cfg_.follow_settle_s &&
         (!have_axis_ || fresh_corridor || std::fabs(p.heading_deg - odo_heading_deg()) < cfg_.heading_agree_deg)) {
       const double axis = th + static_cast<double>(p.heading_deg * kDeg);
@@ -756,12 +790,61 @@ int Explorer::choose_direction(const Place& pl, int fwd) {
   return best[(rng_ >> 16) % static_cast<uint32_t>(nb)];
 }
 
+// A side probe turns in place twice; too near a wall (a junction's corner, or off the centre
+// line) the footprint's corners would sweep within a few centimetres of it (issue 4: minimum
+// clearance 0.15 m). Then the probe point is passed on: the robot keeps following (and
+// centring), and probes as soon as there is room; travelled_ keeps counting, so it is the
+// next tick with room.
+bool Explorer::room_for_side_probe(const Input& in) {
+  if (in.room_to_rotate) {
+    probe_deferred_ = false;
+    return true;
+  }
+  if (!probe_deferred_) ++stats_.probes_deferred;  // once per probe point
+  probe_deferred_ = true;
+  return false;
+}
+
+// At an end stop, before the probe's turns in place: while the safety layer finds no room
+// to turn (a corner beside or ahead of the footprint) and at most room_back_off_m, reverse
+// straight (the safety layer checks the rear). True while reversing (c is the command); the
+// stop's timer restarts when it ends, so the probe starts from standstill. Once per stop.
+bool Explorer::make_room(const Input& in, Command& c) {
+  if (!room_active_) {
+    if (room_done_ || in.room_to_rotate || cfg_.room_back_off_m <= 0.0f) return false;
+    room_active_ = true;
+    room_x_ = in.odom.x_m;
+    room_y_ = in.odom.y_m;
+    room_t0_us_ = in.t_us;
+    ++stats_.room_back_offs;
+  }
+  const double dx = in.odom.x_m - room_x_, dy = in.odom.y_m - room_y_;
+  const float age = static_cast<float>(static_cast<double>(in.t_us - room_t0_us_) * 1e-6);
+  if (in.room_to_rotate || std::sqrt(dx * dx + dy * dy) >= static_cast<double>(cfg_.room_back_off_m) ||
+      age > cfg_.back_off_timeout_s) {
+    room_active_ = false;
+    room_done_ = true;
+    state_t0_us_ = in.t_us;
+    return false;
+  }
+  c = {-cfg_.back_off_speed_mps, 0.0f};
+  return true;
+}
+
 bool Explorer::side_probe_point(const Input& in) {
   const Percept& p = in.percept;
   if (cfg_.side_probe_interval_m <= 0.0f) return false;
+  const bool cue_due = cue_at_m_ >= 0.0 && path_m_ >= cue_at_m_;
+  if (cue_due) cue_at_m_ = -1.0;
   if (p.distance_valid && p.distance_m < cfg_.side_probe_min_end_m && !ahead_open()) return false;
-  if (travelled_ < static_cast<double>(cfg_.side_probe_interval_m)) return false;
+  if (!cue_due && travelled_ < static_cast<double>(cfg_.side_probe_interval_m)) return false;
+  if (!room_for_side_probe(in)) {
+    if (cue_due) cue_at_m_ = path_m_;  // the cue's probe stays due until there is room
+    return false;
+  }
+  probe_gap_m_ = travelled_ > 0.0 ? travelled_ : 0.0;
   travelled_ = 0.0;
+  cue_probe_ = cue_due;
   // Probed here before and both sides were walls: no need to stop again.
   const int k = find_place(est_x_, est_y_, static_cast<double>(cfg_.side_memory_radius_m), false);
   if (k >= 0 && places_[static_cast<size_t>(k)].open == 0 && places_[static_cast<size_t>(k)].probed != 0) {
@@ -777,7 +860,9 @@ bool Explorer::side_probe_point(const Input& in) {
   }
   place_ = slot;
   ++stats_.side_probes;
-  enter(State::side_stop, Reason::probe_point, in.t_us);
+  if (cue_due) ++stats_.cue_probes;
+  cue_at_m_ = -1.0;
+  enter(State::side_stop, cue_due ? Reason::opening_cue : Reason::probe_point, in.t_us);
   return true;
 }
 
@@ -1007,7 +1092,9 @@ Command Explorer::step(const Input& in) {
       const float e = elapsed_s(t);
       const bool still = std::fabs(in.odom.v_mps) < cfg_.stopped_speed_mps &&
                          std::fabs(in.odom.w_radps) < 3.0f * kDeg && std::fabs(cmd_.v_mps) < 1e-3f;
-      if ((still && e >= 0.3f) || e > cfg_.stop_timeout_s) {
+      if (room_active_ || (still && e >= 0.3f) || e > cfg_.stop_timeout_s) {
+        if (make_room(in, c)) break;
+        if (!((still && elapsed_s(t) >= 0.3f) || elapsed_s(t) > cfg_.stop_timeout_s)) break;  // after it: stop again
         const float h_ahead = sample_n_ > 0 ? sample_sum_ / static_cast<float>(sample_n_) : p.entropy;
         if (!blocked_stop_ && last_reason_ != Reason::started_at_end && cfg_.open_ahead_drop_bits > 0.0f &&
             has_ahead_ref_ && h_ahead >= h_ahead_ref_ - cfg_.open_ahead_drop_bits) {
@@ -1032,7 +1119,7 @@ Command Explorer::step(const Input& in) {
         } else {
           left_first_ = next_left_first_;
           next_left_first_ = !next_left_first_;
-          start_turn(State::probe_first, left_first_ ? kPi / 2.0 : -kPi / 2.0, Reason::stopped, t);
+          start_turn(State::probe_first, (left_first_ ? kPi / 2.0 : -kPi / 2.0) + axis_correction(), Reason::stopped, t);
         }
       }
       break;
@@ -1047,7 +1134,7 @@ Command Explorer::step(const Input& in) {
         mid_probe_ = true;
         left_first_ = next_left_first_;
         next_left_first_ = !next_left_first_;
-        start_turn(State::probe_first, left_first_ ? kPi / 2.0 : -kPi / 2.0, Reason::stopped, t);
+        start_turn(State::probe_first, (left_first_ ? kPi / 2.0 : -kPi / 2.0) + axis_correction(), Reason::stopped, t);
       }
       break;
     }
@@ -1105,7 +1192,10 @@ Command Explorer::step(const Input& in) {
               // The opening lies between the wall->open transition (half an interval before
               // the first open point) and the open->wall one (half a step after the last open
               // point): the camera's field-of-view bias cancels in the middle.
-              const double near = -0.5 * static_cast<double>(cfg_.side_probe_interval_m);
+              // The near edge: half way back to the previous probe point (at most half a
+              // metre); a probe the opening cue placed is at the opening's near part.
+              const double gap = probe_gap_m_ < 1.0 ? probe_gap_m_ : 1.0;
+              const double near = cue_probe_ ? -0.5 * static_cast<double>(cfg_.side_edge_step_m) : -0.5 * gap;
               const double far = open ? s_along_ : 0.5 * (last_open_s_ + s_along_);
               centre_s_ = 0.5 * (near + far);
               centre_known_ = true;
@@ -1185,15 +1275,16 @@ Command Explorer::step(const Input& in) {
                          std::fabs(in.odom.w_radps) < 3.0f * kDeg && std::fabs(cmd_.v_mps) < 1e-3f &&
                          std::fabs(cmd_.w_radps) < 1e-3f;
       if ((still && e >= 0.3f) || e > cfg_.stop_timeout_s) {
-        if (from_stall_ && cfg_.back_off_m > 0.0f) {
+        if ((from_stall_ || from_blocked_turn_) && cfg_.back_off_m > 0.0f) {
           back_x_ = in.odom.x_m;
           back_y_ = in.odom.y_m;
-          enter(State::back_off, Reason::stalled, t);
+          enter(State::back_off, from_stall_ ? Reason::stalled : Reason::turn_blocked, t);
         } else {
           scan_for_junction_ = false;
           start_scan(Reason::recovered_stop, t);
         }
         from_stall_ = false;
+        from_blocked_turn_ = false;
       }
       break;
     }
@@ -1239,11 +1330,12 @@ Command Explorer::step(const Input& in) {
       stall_since_us_ = -1;
     }
   }
-  if ((state_ == State::stop_at_end || state_ == State::side_stop) && state_t0_us_ == t) {
+  if ((state_ == State::stop_at_end || state_ == State::side_stop) && state_t0_us_ == t && !room_done_) {
     sample_sum_ = 0.0f;  // entering the stop: start sampling the end wall
     sample_n_ = 0;
   }
-  if (state_ == State::recover || state_ == State::stop_at_end || state_ == State::side_stop ||
+  if (state_ != State::stop_at_end) room_active_ = room_done_ = false;  // make_room: once per stop
+  if (state_ == State::recover || (state_ == State::stop_at_end && !room_active_) || state_ == State::side_stop ||
       state_ == State::startup)
     c = {};
   cmd_ = limit(c, dt);

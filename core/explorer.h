@@ -69,6 +69,8 @@ enum class Reason : uint8_t {
   at_opening_centre,     // side_advance: reached the estimated centre of the opening
   path_blocked,          // follow/approach: the safety layer held a protective stop too long
   way_ahead_open,        // stop_at_end: the entropy facing ahead is the corridor's: no end here
+  turn_blocked,          // recover: the last turn or scan timed out (rotation held near a wall): back off first
+  opening_cue,           // follow: the heading is pulled sideways (an opening beside the robot): probe now
 };
 const char* reason_name(Reason r);
 
@@ -101,6 +103,10 @@ struct Input {
   bool base_stalled = false;   // stall or bumper bits from the base
   bool motion_inhibited = false;  // the watchdog holds the base: no stall detection
   bool path_blocked = false;      // the safety layer has held a protective stop too long
+  // The robot can turn in place without its corners coming near a wall (the controller asks
+  // the safety layer, SafetyLayer::room_to_rotate; true without sonars). No side probe
+  // starts without it (room_for_side_probe).
+  bool room_to_rotate = true;
   bool path_stopped = false;      // the safety layer stops or holds the robot now
 };
 
@@ -192,7 +198,7 @@ struct ExplorerConfig {
   bool scan_at_junction = false;      // full 360 scan at each end (needs classify to pay off)
   // Side probes in the middle of corridors (an extension of section 8.3: the dissertation's
   // robot only turns at ends, so it never takes a side corridor it passes). 0 = off.
-  float side_probe_interval_m = 1.0f;
+  float side_probe_interval_m = 3.0f;
   float side_probe_min_end_m = 3.0f;  // no side probe when the end is closer than this
   float side_probe_first_m = 1.0f;    // extra travel before the first probe in a new corridor
   float side_open_drop_bits = 0.4f;   // side open: H >= H(along the corridor) - this
@@ -201,12 +207,31 @@ struct ExplorerConfig {
   int side_edge_max_steps = 8;
   float side_edge_timeout_s = 90.0f;
   float side_memory_radius_m = 0.5f;  // no new probe this close to a point with walls both sides
+  // Opening cue: near a side opening the perception's heading is pulled 10-50 deg towards it
+  // for seconds (in the simulated worlds a disagreement with the odometric heading of more than
+  // heading_agree_deg had an opening within 2.5 m ahead on 99 % of follow frames). After
+  // side_cue_frames consecutive such frames a side probe is scheduled side_cue_ahead_m
+  // further on (the opening's near part is about 1.8-2 m ahead at the cue's onset), so the
+  // regular probes can be sparse. 0 = off.
+  int side_cue_frames = 10;
+  // Probe turns aim at the corridor axis of the snapped odometric frame, not at the heading the
+  // robot happened to stop with (a probe begun 12 deg off the axis otherwise went straight on
+  // 12 deg off it, into the opening's corner); corrections up to this angle; 0 = off. (Aligning
+  // on the perceived heading instead, when it agreed with odometry, did no better.)
+  float probe_align_max_deg = 20.0f;
+  float side_cue_ahead_m = 2.0f;
   uint32_t seed = 0x9e3779b9u;        // tie-breaks between equally taken directions
-  float heading_snap_gain = 0.05f;    // odometric heading pulled onto the corridor axes per frame
+  float heading_snap_gain = 0.01f;    // odometric heading pulled onto the corridor axes per frame (0.05 let
+                                      // a slowly growing pull near an opening drag the frame along)
   float heading_agree_deg = 8.0f;     // only estimates this close to odometry pull it
   int heading_resync_frames = 150;    // disagreement lasting this long: trust the perception
   float heading_trust_s = 2.0f;       // after the settle time: perception leads, fast snap
   bool fuse_odometry = true;          // reject headings odometry contradicts (see follow)
+  // After a side probe that went straight on, the odometric frame keeps leading (its turns were
+  // odometric and absolute against the axis, and the perceived heading there is often still
+  // pulled by the opening beside); false: the perception leads for heading_trust_s as after
+  // any turn (the better choice with an unbiased heading, e.g. ground-truth perception).
+  bool straight_keeps_frame = true;
   // Turns.
   float turn_tolerance_deg = 3.0f;
   float turn_gain = 3.0f;             // w per rad of remaining angle
@@ -222,6 +247,10 @@ struct ExplorerConfig {
   float back_off_m = 0.25f;
   float back_off_speed_mps = 0.10f;
   float back_off_timeout_s = 4.0f;
+  // At an end stop without room to turn in place (Input::room_to_rotate false: a junction's
+  // corner beside or ahead of the footprint), reverse up to this far (back_off_speed_mps,
+  // back_off_timeout_s) before the probe's turns; 0 = off (make_room).
+  float room_back_off_m = 0.4f;
   // A blocked path (Input::path_blocked: the safety layer has held a protective stop for
   // safety.blocked_after_s, the bounded wait for something that moves to pass): reverse this
   // far (the layer checks the rear) to give a waiting person room, then probe the sides and
@@ -262,11 +291,14 @@ struct ExplorerStats {
   uint32_t recoveries = 0;
   uint32_t scans = 0;
   uint32_t side_probes = 0;          // probes in the middle of corridors
+  uint32_t cue_probes = 0;           // ... of them scheduled by the opening cue
   uint32_t side_turns = 0;           // side corridors taken from the middle of a corridor
   uint32_t memory_hits = 0;          // probe points answered from memory
   uint32_t heading_outliers = 0;     // follow frames steered on odometry instead
   uint32_t blocked = 0;              // ways ahead the safety layer reported blocked
   uint32_t false_ends = 0;           // short distances not taken as an end: the way ahead is open
+  uint32_t probes_deferred = 0;      // side-probe points passed on: no room to turn in place
+  uint32_t room_back_offs = 0;       // end stops that reversed for room to turn (make_room)
   uint32_t state_entries[kStateCount] = {};
 };
 
@@ -325,9 +357,16 @@ class Explorer {
   void update_pose(const Input& in);
   [[nodiscard]] int dir_index(double theta) const;
   [[nodiscard]] float odo_heading_deg() const;
+  [[nodiscard]] double axis_correction() const;  // CCW rad onto the snapped axis (probe_align_max_deg)
   int find_place(double x, double y, double radius, bool with_open) const;
   int choose_direction(const Place& pl, int fwd);
   bool side_probe_point(const Input& in);
+  [[nodiscard]] bool room_for_side_probe(const Input& in);
+  bool make_room(const Input& in, Command& c);
+  bool room_active_ = false;   // make_room: reversing for room to turn
+  bool room_done_ = false;     // ... done at this stop
+  double room_x_ = 0.0, room_y_ = 0.0;
+  int64_t room_t0_us_ = 0;
   void finish_side_probe(const Input& in, float h);
 
   ExplorerConfig cfg_{};
@@ -372,6 +411,7 @@ class Explorer {
   int64_t last_valid_us_ = 0;
   int64_t stall_since_us_ = -1;
   bool from_stall_ = false;
+  bool from_blocked_turn_ = false;  // recover entered on a turn/scan timeout: back off first
   bool blocked_stop_ = false;  // stop_at_end entered for a blocked path (keep h_wall_)
   // Blocked places (odometry frame) and the reaction to a blocked path.
   struct BlockedPlace { double x = 0.0, y = 0.0; int64_t t_us = -1; };
@@ -425,6 +465,11 @@ class Explorer {
   int disagree_frames_ = 0;
   double odo_x_ = 0.0, odo_y_ = 0.0;
   double travelled_ = 0.0;     // along the corridor since the last probe point or turn
+  double path_m_ = 0.0;        // total path length in follow (the opening cue's odometer)
+  double cue_at_m_ = -1.0;     // a cue probe is due when path_m_ reaches this (< 0: none)
+  double probe_gap_m_ = 0.0;   // travelled between the previous probe point and this one
+  bool cue_probe_ = false;     // the current side probe was scheduled by the opening cue
+  bool probe_deferred_ = false;  // the current probe point waits for room to turn
   bool mid_probe_ = false;     // the probe states serve a side probe (not an end)
   float h_axis_ = 0.0f;        // entropy facing along the corridor at the probe point
   int place_ = -1;             // memory entry of the current probe point
