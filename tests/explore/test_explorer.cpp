@@ -775,7 +775,7 @@ TEST(Explorer, SideProbeStopsProbesBothSidesAndGoesStraightAtWalls) {
 // Too near a wall to turn in place (SafetyLayer::room_to_rotate): the probe point is passed
 // on, the robot keeps following, and it probes as soon as there is room.
 TEST(Explorer, SideProbeWaitsForRoomToTurn) {
-  Harness h;
+  Harness h(probe_every_metre());  // the scripted opening is sized for 1 m probe points
   opening_scene(h);
   h.to_follow();
   h.room = false;
