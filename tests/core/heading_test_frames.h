@@ -18,6 +18,18 @@ Frame<W, H> random_frame(std::mt19937& rng, int lo = 0, int hi = 255) {
   return f;
 }
 
+// A random 32x24 frame mirrored about the axis at column a (whole or half pixel): the right
+// side copies the left (the symmetry and slice-sum tests' known answer).
+inline Frame<32, 24> mirrored_frame(std::mt19937& rng, double a) {
+  Frame<32, 24> f = random_frame<32, 24>(rng);
+  for (int y = 0; y < 24; ++y)
+    for (int x = 0; x < 32; ++x) {
+      const double m = 2 * a - x;
+      if (m > x && m < 32) f.at(static_cast<int>(m), y) = f.at(x, y);
+    }
+  return f;
+}
+
 template <int W, int H>
 Frame<W, H> uniform_frame(uint8_t v) {
   Frame<W, H> f;

@@ -55,21 +55,10 @@ TEST(MeasureSymmetry, ProfileMatchesDoubleReferenceOnRandomFrames) {
   check_random<16, 12>();
 }
 
-// A random frame mirrored about the axis at column a (whole or half pixel).
-Frame32 mirrored(std::mt19937& rng, double a) {
-  Frame32 f = test::random_frame<32, 24>(rng);
-  for (int y = 0; y < 24; ++y)
-    for (int x = 0; x < 32; ++x) {
-      const double m = 2 * a - x;
-      if (m > x && m < 32) f.at(static_cast<int>(m), y) = f.at(x, y);
-    }
-  return f;
-}
-
 TEST(MeasureSymmetry, MirrorSymmetricFrameHasItsColumnOnTheAxis) {
   std::mt19937 rng(5);
   for (double a : {8.0, 12.5, 15.5, 16.0, 19.5, 23.0}) {
-    const Frame32 f = mirrored(rng, a);
+    const Frame32 f = test::mirrored_frame(rng, a);
     const ColumnEstimate e = measure_symmetry(f, frame_stats(f));
     ASSERT_TRUE(e.valid) << a;
     EXPECT_NEAR(e.col, a, 0.26) << a;

@@ -40,22 +40,10 @@ TEST(PhaseSliceSum, ProfileMatchesDoubleReferenceOnRandomFrames) {
   }
 }
 
-// A random frame mirrored about the half-pixel axis a: the phases of mirrored pixels are
-// opposite, so the slice centred on the axis sums to (almost) zero.
-Frame32 mirrored(std::mt19937& rng, double a) {
-  Frame32 f = test::random_frame<32, 24>(rng);
-  for (int y = 0; y < 24; ++y)
-    for (int x = 0; x < 32; ++x) {
-      const double m = 2 * a - x;
-      if (m > x && m < 32) f.at(static_cast<int>(m), y) = f.at(x, y);
-    }
-  return f;
-}
-
 TEST(PhaseSliceSum, MirrorSymmetricFrameHasItsColumnOnTheAxis) {
   std::mt19937 rng(11);
   for (double a : {9.5, 13.5, 15.5, 18.5, 22.5}) {
-    const Frame32 f = mirrored(rng, a);
+    const Frame32 f = test::mirrored_frame(rng, a);
     std::array<float, 32> ap{};
     (void)phase_slice_profile<32, 24>(f, ap);
     const int s = static_cast<int>(a - 1.5);  // the slice s .. s + 3 centred on a
