@@ -4,7 +4,10 @@ file(GLOB LRNAV_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp)
 add_library(lrnav_core STATIC ${LRNAV_CORE_SOURCES})
 target_link_libraries(lrnav_core PUBLIC Eigen3::Eigen lrnav_includes PRIVATE lrnav_warnings)
-target_compile_options(lrnav_core PRIVATE -fno-exceptions -fno-rtti)
+# -fno-math-errno: std::sqrt becomes the sqrtss / sqrtps / fsqrt instruction alone (the result is the
+# same correctly rounded root; only errno, which core never reads, is no longer set for a
+# negative argument), and four-lane roots can be vectorised.
+target_compile_options(lrnav_core PRIVATE -fno-exceptions -fno-rtti -fno-math-errno)
 target_compile_definitions(lrnav_core PUBLIC EIGEN_NO_MALLOC EIGEN_NO_DEBUG_BOUNDS=0)
 
 # Fail the build when a core file includes an OS or driver header, or throws.

@@ -5,6 +5,7 @@
 #include <cstddef>
 
 #include "core/frame_sizes.h"
+#include "core/simd4.h"
 
 namespace lrnav {
 
@@ -48,6 +49,55 @@ void decimate_area_fractional(const GreyView& src, Frame<W, H>& out) {
   }
 }
 
+// Whole footprints of KX x ky pixels (src.width = KX W, src.height = ky H, KX ky <= 257 so
+// every sum fits in 16 bits; pixel_step 1): for each output row, the ky source rows are
+// summed column by column in registers, sixteen columns a step (uint8 -> uint16 widening
+// adds: SSE2 / NEON), then each output pixel adds its KX column sums (a fixed, unrolled
+// count) and takes the rounded mean (sum + n/2) / n by a multiplication, q = ((sum + n/2) m)
+// >> 32 with m = ceil(2^32 / n): exact while (sum + n/2)(m n - 2^32) < 2^32, which holds for
+// n < 4096 and sums below 2^16. The same results as the general loop below.
+template <int KX, int W, int H>
+void decimate_area_whole(const GreyView& src, Frame<W, H>& out) {
+  using namespace simd;
+  static_assert(KX * W <= 4096);
+  constexpr int kW = KX * W;
+  const int ky = src.height / H;
+  const uint32_t n = static_cast<uint32_t>(KX * ky);
+  const uint64_t m = ((uint64_t{1} << 32) + n - 1) / n;
+  const uint32_t half = n / 2;
+  uint16_t col[kW + 16];
+  const u8x16 z8{};
+  for (int y = 0; y < H; ++y) {
+    const uint8_t* r0 = src.data + static_cast<ptrdiff_t>(y) * ky * src.stride;
+    int sx = 0;
+    for (; sx + 16 <= kW; sx += 16) {
+      u16x8 lo{}, hi{};
+      const uint8_t* p = r0 + sx;
+      for (int r = 0; r < ky; ++r, p += src.stride) {
+        u8x16 v;
+        __builtin_memcpy(&v, p, sizeof v);
+        lo += reinterpret_cast<u16x8>(
+            __builtin_shufflevector(v, z8, 0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23));
+        hi += reinterpret_cast<u16x8>(
+            __builtin_shufflevector(v, z8, 8, 24, 9, 25, 10, 26, 11, 27, 12, 28, 13, 29, 14, 30, 15, 31));
+      }
+      __builtin_memcpy(col + sx, &lo, sizeof lo);
+      __builtin_memcpy(col + sx + 8, &hi, sizeof hi);
+    }
+    for (; sx < kW; ++sx) {
+      uint32_t s = 0;
+      for (int r = 0; r < ky; ++r) s += r0[static_cast<ptrdiff_t>(r) * src.stride + sx];
+      col[sx] = static_cast<uint16_t>(s);
+    }
+    uint8_t* drow = out.row(y);
+    for (int x = 0; x < W; ++x) {
+      uint32_t s = half;
+      for (int j = 0; j < KX; ++j) s += col[x * KX + j];
+      drow[x] = static_cast<uint8_t>((s * m) >> 32);
+    }
+  }
+}
+
 }  // namespace
 
 template <int W, int H>
@@ -66,6 +116,17 @@ Status decimate(const GreyView& src, DecimateMode mode, Frame<W, H>& out) {
     return {};
   }
   constexpr int kMaxAreaWidth = 4096;
+  // Whole footprints of the common factors (a 160x120 render -> 32x24: 5 x 5).
+  if (src.pixel_step == 1 && src.height % H == 0 &&
+      src.height / H * (src.width / W) <= 257 && src.width % W == 0) {
+    switch (src.width / W) {
+      case 2: decimate_area_whole<2>(src, out); return {};
+      case 4: decimate_area_whole<4>(src, out); return {};
+      case 5: decimate_area_whole<5>(src, out); return {};
+      case 10: decimate_area_whole<10>(src, out); return {};
+      default: break;
+    }
+  }
   if (mode == DecimateMode::area_exact && (src.width % W != 0 || src.height % H != 0) &&
       src.width <= kMaxAreaWidth) {
     decimate_area_fractional(src, out);

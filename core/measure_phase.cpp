@@ -47,16 +47,19 @@ inline void store16(int16_t* p, i16x8 v) { __builtin_memcpy(p, &v, sizeof v); }
 
 // Eight int16 lanes as two float vectors: interleaving a lane with itself and shifting the
 // 32-bit lane right by 16 sign-extends it (punpcklwd + psrad on SSE2, zip + sshr on NEON).
-inline void widen_i16(i16x8 v, float* out) {
+inline void widen_i16(i16x8 v, simd::f32x4& lo, simd::f32x4& hi) {
   using namespace simd;
-  const i32x4 lo = reinterpret_cast<i32x4>(__builtin_shufflevector(v, v, 0, 0, 1, 1, 2, 2, 3, 3)) >> 16;
-  const i32x4 hi = reinterpret_cast<i32x4>(__builtin_shufflevector(v, v, 4, 4, 5, 5, 6, 6, 7, 7)) >> 16;
-  store(out, __builtin_convertvector(lo, f32x4));
-  store(out + 4, __builtin_convertvector(hi, f32x4));
+  lo = __builtin_convertvector(reinterpret_cast<i32x4>(__builtin_shufflevector(v, v, 0, 0, 1, 1, 2, 2, 3, 3)) >> 16, f32x4);
+  hi = __builtin_convertvector(reinterpret_cast<i32x4>(__builtin_shufflevector(v, v, 4, 4, 5, 5, 6, 6, 7, 7)) >> 16, f32x4);
 }
 
+// Per interior row: the gradients (gx, gy, zero in the border columns) in registers, and
+// from them the squared magnitude |g|^2 and the products gx^2, gx gy, gy^2 the structure
+// tensor sums (zero in the border rows and columns). All are integers below 2^24 (|g| <= 1020; a tensor entry sums nine products),
+// so every float here is exact and the sums below do not depend on their order.
+// Returns the largest squared magnitude.
 template <int W, int H>
-float sobel(const Frame<W, H>& f, float* gx, float* gy, float* m2) {
+float sobel(const Frame<W, H>& f, float* m2, float* pxx, float* pxy, float* pyy) {
   using namespace simd;
   static_assert((W * H) % 16 == 0 && W % 8 == 0);
   int16_t img[W * H];
@@ -71,9 +74,15 @@ float sobel(const Frame<W, H>& f, float* gx, float* gy, float* m2) {
   }
   f32x4 mx = splat(0.0f);
   for (int x = 0; x < W; ++x) {
-    gx[x] = gy[x] = m2[x] = 0.0f;
-    gx[(H - 1) * W + x] = gy[(H - 1) * W + x] = m2[(H - 1) * W + x] = 0.0f;
+    pxx[x] = pxy[x] = pyy[x] = m2[x] = 0.0f;
+    const int l = (H - 1) * W + x;
+    pxx[l] = pxy[l] = pyy[l] = m2[l] = 0.0f;
   }
+  // The border columns: lane 0 of the first eight pixels and lane 7 of the last eight.
+  constexpr int16_t kAll = -1;
+  const i16x8 keep_first{0, kAll, kAll, kAll, kAll, kAll, kAll, kAll};
+  const i16x8 keep_last{kAll, kAll, kAll, kAll, kAll, kAll, kAll, 0};
+  const i16x8 keep_all = keep_first | keep_last;
   const i16x8 z16{};
   for (int y = 1; y < H - 1; ++y) {
     const int16_t* a = img + (y - 1) * W;
@@ -89,22 +98,25 @@ float sobel(const Frame<W, H>& f, float* gx, float* gy, float* m2) {
       store16(sp + 8 + x, va + vb + vb + vc);
       store16(dp + 8 + x, vc - va);
     }
-    float* ox = gx + y * W;
-    float* oy = gy + y * W;
-    float* om = m2 + y * W;
+    const int o = y * W;
     for (int x = 0; x < W; x += 8) {
-      const i16x8 u = load16(sp + 9 + x) - load16(sp + 7 + x);
+      const i16x8 keep = (x == 0 ? keep_first : keep_all) & (x == W - 8 ? keep_last : keep_all);
+      const i16x8 u = (load16(sp + 9 + x) - load16(sp + 7 + x)) & keep;
       const i16x8 d = load16(dp + 8 + x);
-      const i16x8 v = load16(dp + 7 + x) + d + d + load16(dp + 9 + x);
-      widen_i16(u, ox + x);
-      widen_i16(v, oy + x);
-    }
-    ox[0] = oy[0] = ox[W - 1] = oy[W - 1] = 0.0f;
-    for (int x = 0; x < W; x += 4) {
-      const f32x4 u = load(ox + x), v = load(oy + x);
-      const f32x4 m = u * u + v * v;
-      store(om + x, m);
-      mx = mx > m ? mx : m;
+      const i16x8 v = (load16(dp + 7 + x) + d + d + load16(dp + 9 + x)) & keep;
+      f32x4 u4[2], v4[2];
+      widen_i16(u, u4[0], u4[1]);
+      widen_i16(v, v4[0], v4[1]);
+      for (int h = 0; h < 2; ++h) {
+        const int i = o + x + 4 * h;
+        const f32x4 uu = u4[h] * u4[h], vv = v4[h] * v4[h];
+        const f32x4 m = uu + vv;
+        store(pxx + i, uu);
+        store(pxy + i, u4[h] * v4[h]);
+        store(pyy + i, vv);
+        store(m2 + i, m);
+        mx = mx > m ? mx : m;
+      }
     }
   }
   float best = 0.0f;
@@ -118,16 +130,11 @@ void phase_edges(const Frame<W, H>& f, float horizon_row, PhaseEdges<W, H>& e) {
   using namespace simd;
   static_assert(W % 4 == 0, "rows are processed four pixels at a time");
   constexpr int N = W * H;
-  // Gradients with a 4-element pad on each side: index i - 1 and i + 1 stay in bounds; the
-  // border columns are zero, so a row's first and last pixels see zeros across the wrap.
-  float gxb[N + 8], gyb[N + 8], m2[N];
-  float* gx = gxb + 4;
-  float* gy = gyb + 4;
-  store(gxb, splat(0.0f));
-  store(gyb, splat(0.0f));
-  store(gx + N, splat(0.0f));
-  store(gy + N, splat(0.0f));
-  const float maxm2 = sobel<W, H>(f, gx, gy, m2);
+  // |g|^2 and the products gx^2, gx gy, gy^2 of every pixel. The border columns are zero, so
+  // a row's first and last pixels see zeros across the wrap in the horizontal 3-sums (whose
+  // indices i - 1 .. i + 4 stay inside rows 0 .. H - 1).
+  float m2[N], pxx[N], pxy[N], pyy[N];
+  const float maxm2 = sobel<W, H>(f, m2, pxx, pxy, pyy);
   float thr = kRelMagnitude * std::sqrt(maxm2);
   if (thr < kMinMagnitude) thr = kMinMagnitude;
   const f32x4 thr2 = splat(thr * thr);
@@ -139,11 +146,9 @@ void phase_edges(const Frame<W, H>& f, float horizon_row, PhaseEdges<W, H>& e) {
     store(hxx + N - W + i, splat(0.0f)); store(hxy + N - W + i, splat(0.0f)); store(hyy + N - W + i, splat(0.0f));
   }
   for (int i = W; i < N - W; i += 4) {
-    const f32x4 u0 = load(gx + i - 1), u1 = load(gx + i), u2 = load(gx + i + 1);
-    const f32x4 v0 = load(gy + i - 1), v1 = load(gy + i), v2 = load(gy + i + 1);
-    store(hxx + i, u0 * u0 + u1 * u1 + u2 * u2);
-    store(hxy + i, u0 * v0 + u1 * v1 + u2 * v2);
-    store(hyy + i, v0 * v0 + v1 * v1 + v2 * v2);
+    store(hxx + i, load(pxx + i - 1) + load(pxx + i) + load(pxx + i + 1));
+    store(hxy + i, load(pxy + i - 1) + load(pxy + i) + load(pxy + i + 1));
+    store(hyy + i, load(pyy + i - 1) + load(pyy + i) + load(pyy + i + 1));
   }
   // The orientation tests on c2 = dd / r without the square root: c2 > C (C > 0) is
   // dd > 0 and dd^2 > C^2 r^2; c2 < Cmin (Cmin < 0) is dd < 0 and dd^2 > Cmin^2 r^2.
@@ -235,6 +240,7 @@ void phase_edges(const Frame<W, H>& f, float horizon_row, PhaseEdges<W, H>& e) {
     const i16x4 c0s = __builtin_convertvector(c0, i16x4), c1s = __builtin_convertvector(c1, i16x4);
     __builtin_memcpy(&e.c0[k], &c0s, sizeof c0s);
     __builtin_memcpy(&e.c1[k], &c1s, sizeof c1s);
+    store(&e.u0[k], __builtin_convertvector(c0, f32x4) - xf);
   }
   for (int k = 0; k < e.n; ++k) e.total += e.w[k];  // in list order, as before
   for (int k = e.n; k < n4; ++k) {  // the pad: no weight, empty support
@@ -243,6 +249,7 @@ void phase_edges(const Frame<W, H>& f, float horizon_row, PhaseEdges<W, H>& e) {
     e.hi[k] = -kUnbounded;
     e.c0[k] = 0;
     e.c1[k] = -1;
+    e.u0[k] = 0.0f;
   }
 }
 
@@ -289,7 +296,7 @@ void phase_profile(const PhaseEdges<W, H>& e, std::array<float, W>& out) {
     if (c1 < c0) continue;
     const f32x4 w = splat(e.w[k]), uc = splat(e.uc[k]);
     const f32x4 fk = splat(e.f[k]), l2 = splat(e.lever2[k]);
-    f32x4 u = splat(static_cast<float>(c0) - e.x[k]) + lane;
+    f32x4 u = splat(e.u0[k]) + lane;
     for (int c = c0; c <= c1; c += 4) {
       const f32x4 du = u - uc;
       store(acc + c, load(acc + c) + w * positive_part(1.0f - fk * du * du / (u * u + l2)));
@@ -303,7 +310,7 @@ template <int W, int H>
 ColumnEstimate measure_phase(const Frame<W, H>& f, const FrameStats& st, float horizon_row) {
   ColumnEstimate est;
   if (!informative(st)) return est;
-  static_assert(sizeof(PhaseEdges<W, H>) < (7 * 4 + 2 * 2) * 64 * 48 + 64, "edge list stays on the stack");
+  static_assert(sizeof(PhaseEdges<W, H>) < (8 * 4 + 2 * 2) * 64 * 48 + 64, "edge list stays on the stack");
   PhaseEdges<W, H> e;
   phase_edges<W, H>(f, horizon_row, e);
   if (e.n < 3 || !(e.total > 0.0f)) return est;

@@ -43,6 +43,8 @@ struct PhaseEdges {
   std::array<float, kCapacity> x, lever2, uc, f, w, lo, hi;
   // The whole columns of the support inside the frame (c1 < c0: none), for phase_profile.
   std::array<int16_t, kCapacity> c0, c1;
+  // u0 = c0 - x, the offset from the edge to its first whole column (phase_profile's start).
+  std::array<float, kCapacity> u0;
   int n = 0;
   float total = 0.0f;
 };

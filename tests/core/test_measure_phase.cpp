@@ -1,8 +1,15 @@
 // SPDX-License-Identifier: MIT
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <random>
+#include <string>
+#include <vector>
+
+#include "core/decimate.h"
 
 #include "core/measure_phase.h"
 #include "heading_test_frames.h"
@@ -12,7 +19,7 @@ namespace {
 
 // Double-precision reference of the aggregate-phase score (same edge selection rules).
 template <int W, int H>
-double reference_score(const Frame<W, H>& f, double yh, double xv) {
+double reference_score(const Frame<W, H>& f, double yh, double xv, double* total = nullptr, int* edges = nullptr) {
   std::array<double, W * H> gx{}, gy{};
   double maxm = 0;
   for (int y = 1; y < H - 1; ++y)
@@ -41,6 +48,8 @@ double reference_score(const Frame<W, H>& f, double yh, double xv) {
       const double t = 0.5 * std::atan2(2 * jxy, jxx - jyy);  // gradient orientation
       const double ex = -std::sin(t), ey = std::cos(t);
       if (std::fabs(ex) < std::sin(15 * M_PI / 180) || std::fabs(ey) < std::sin(10 * M_PI / 180)) continue;
+      if (total) *total += m * (r / (jxx + jyy));
+      if (edges) ++*edges;
       const double vx = xv - x, vy = yh - y;
       const double sa = (ex * vy - ey * vx) / std::hypot(vx, vy);
       const double k = 1 - (sa * sa) / std::pow(std::sin(12 * M_PI / 180), 2);
@@ -116,6 +125,108 @@ TEST(MeasurePhase, FanOfEdgesGivesItsCentreColumn) {
   const ColumnEstimate e = measure_phase(big, frame_stats(big), 23.5f);
   ASSERT_TRUE(e.valid);
   EXPECT_NEAR(e.col, 20.25, 0.3);
+}
+
+// The whole measure from its definition (core/measure_phase.h), in double: AP at every whole
+// column from reference_score, argmax, the 1/8-pixel grid within +-1/2 pixel and a parabola;
+// confidence AP(peak) / sum |g| c. `tie` is set when the coarse argmax is not clear (the two
+// best columns within 1e-4 relative), where float and double may pick differently.
+template <int W, int H>
+ColumnEstimate reference_measure(const Frame<W, H>& f, double yh, bool& tie) {
+  ColumnEstimate est;
+  tie = false;
+  if (!informative(frame_stats(f))) return est;
+  double total = 0;
+  int edges = 0;
+  std::array<double, W> prof{};
+  prof[0] = reference_score<W, H>(f, yh, 0.0, &total, &edges);
+  if (edges < 3 || !(total > 0)) return est;
+  for (int c = 1; c < W; ++c) prof[c] = reference_score<W, H>(f, yh, c);
+  auto close = [](double a, double b) { return std::fabs(a - b) <= 1e-4 * std::max(std::fabs(a), 1e-9); };
+  int best = 0;
+  for (int c = 1; c < W; ++c)
+    if (prof[c] > prof[best]) best = c;
+  for (int c = 0; c < W; ++c)
+    if (c != best && close(prof[c], prof[best])) tie = true;
+  std::array<double, 9> fs{};
+  for (int j = 0; j < 9; ++j) fs[j] = reference_score<W, H>(f, yh, best + 0.125 * (j - 4));
+  int fb = 0;
+  for (int j = 1; j < 9; ++j)
+    if (fs[j] > fs[fb]) fb = j;
+  double off = 0;
+  if (fb > 0 && fb < 8) {
+    const double l = fs[fb - 1], m = fs[fb], r = fs[fb + 1], d = l - 2 * m + r;
+    if (d != 0) off = std::clamp(0.5 * (l - r) / d, -0.5, 0.5);
+  }
+  double col = best + 0.125 * (fb - 4 + off);
+  col = std::clamp(col, -0.5, W - 0.5);
+  est.col = to_col32<W>(static_cast<float>(col));
+  est.confidence = static_cast<float>(std::min(1.0, fs[fb] / total));
+  est.valid = est.confidence > 0.1f;
+  return est;
+}
+
+// A 160x120 8-bit P5 file, area-decimated (as lrnav replay does); false when absent.
+bool load_render(const std::string& path, Frame32& out) {
+  std::ifstream in(path, std::ios::binary);
+  std::string magic;
+  int w = 0, h = 0, maxv = 0;
+  if (!(in >> magic >> w >> h >> maxv) || magic != "P5" || maxv != 255) return false;
+  in.get();
+  std::vector<uint8_t> px(static_cast<size_t>(w * h));
+  if (!in.read(reinterpret_cast<char*>(px.data()), static_cast<std::streamsize>(px.size()))) return false;
+  return decimate(GreyView{px.data(), w, h, w, 1}, DecimateMode::area, out).ok();
+}
+
+template <int W, int H>
+void expect_measure_matches_reference(const Frame<W, H>& f, float yh, const std::string& what, int& ties) {
+  bool tie = false;
+  const ColumnEstimate ref = reference_measure<W, H>(f, yh, tie);
+  const ColumnEstimate got = measure_phase<W, H>(f, frame_stats(f), yh);
+  if (tie) {
+    ++ties;
+    return;
+  }
+  if (std::fabs(ref.confidence - 0.1f) > 1e-3f) {
+    EXPECT_EQ(got.valid, ref.valid) << what;
+  }
+  if (!ref.valid || !got.valid) return;
+  EXPECT_NEAR(got.col, ref.col, 0.02) << what;
+  EXPECT_NEAR(got.confidence, ref.confidence, 0.005) << what;
+}
+
+// The fast path (int16 Sobel, the tensor and tests without roots, the support-limited
+// profile in float lanes) against the definition in double, on random, fan and rendered
+// frames: the same column within 0.02 px and the same confidence within 0.005 wherever the
+// reference's argmax is clear (an edge pixel whose magnitude or orientation sits on a
+// threshold may be kept by one and not the other).
+TEST(MeasurePhase, FastPathEqualsTheDoubleReferenceOnRandomFanAndRenderedFrames) {
+  std::mt19937 rng(33);
+  int ties = 0, n = 0;
+  for (int t = 0; t < 40; ++t, ++n) {
+    const Frame32 f = t % 2 ? test::random_frame<32, 24>(rng)
+                            : test::fan_frame<32, 24>(3.0 + 0.65 * t, 11.5, &rng, 3.0);
+    expect_measure_matches_reference<32, 24>(f, 11.5f, "synthetic " + std::to_string(t), ties);
+  }
+  for (int t = 0; t < 8; ++t, ++n) {
+    const Frame<64, 48> f = test::fan_frame<64, 48>(8.0 + 6.0 * t, 23.5, &rng, 3.0);
+    expect_measure_matches_reference<64, 48>(f, 23.5f, "64x48 fan " + std::to_string(t), ties);
+  }
+  const std::string root = std::string(LRNAV_SHARED_DIR) + "/datasets/corridor-renders/";
+  int renders = 0;
+  for (const char* set : {"drive_00c", "drive_02l", "orient_01", "hard_glass", "junction_01T"}) {
+    for (int i = 0; i < 200; i += 7) {
+      char name[32];
+      std::snprintf(name, sizeof name, "/frame_%04d.pgm", i);
+      Frame32 f;
+      if (!load_render(root + set + name, f)) continue;
+      ++renders;
+      ++n;
+      expect_measure_matches_reference<32, 24>(f, 11.5f, std::string(set) + name, ties);
+    }
+  }
+  if (renders == 0) std::printf("note: no render frames under %s; synthetic frames only\n", root.c_str());
+  EXPECT_LE(ties * 10, n) << ties << " of " << n << " frames have no clear argmax";
 }
 
 TEST(MeasurePhase, InvalidOnBlankFramesAndOnVerticalStripes) {
