@@ -63,6 +63,7 @@ float sobel(const Frame<W, H>& f, float* m2, float* pxx, float* pxy, float* pyy)
   using namespace simd;
   static_assert((W * H) % 16 == 0 && W % 8 == 0);
   int16_t img[W * H];
+#pragma GCC unroll 4
   for (int i = 0; i < W * H; i += 16) {
     u8x16 v;
     __builtin_memcpy(&v, f.px.data() + i, sizeof v);
@@ -93,12 +94,14 @@ float sobel(const Frame<W, H>& f, float* m2, float* pxx, float* pxy, float* pyy)
     store16(dp, z16);
     store16(sp + W + 8, z16);
     store16(dp + W + 8, z16);
+#pragma GCC unroll 8
     for (int x = 0; x < W; x += 8) {
       const i16x8 va = load16(a + x), vb = load16(b + x), vc = load16(c + x);
       store16(sp + 8 + x, va + vb + vb + vc);
       store16(dp + 8 + x, vc - va);
     }
     const int o = y * W;
+#pragma GCC unroll 8
     for (int x = 0; x < W; x += 8) {
       const i16x8 keep = (x == 0 ? keep_first : keep_all) & (x == W - 8 ? keep_last : keep_all);
       const i16x8 u = (load16(sp + 9 + x) - load16(sp + 7 + x)) & keep;
@@ -107,6 +110,7 @@ float sobel(const Frame<W, H>& f, float* m2, float* pxx, float* pxy, float* pyy)
       f32x4 u4[2], v4[2];
       widen_i16(u, u4[0], u4[1]);
       widen_i16(v, v4[0], v4[1]);
+#pragma GCC unroll 2
       for (int h = 0; h < 2; ++h) {
         const int i = o + x + 4 * h;
         const f32x4 uu = u4[h] * u4[h], vv = v4[h] * v4[h];
@@ -145,10 +149,14 @@ void phase_edges(const Frame<W, H>& f, float horizon_row, PhaseEdges<W, H>& e) {
     store(hxx + i, splat(0.0f)); store(hxy + i, splat(0.0f)); store(hyy + i, splat(0.0f));
     store(hxx + N - W + i, splat(0.0f)); store(hxy + N - W + i, splat(0.0f)); store(hyy + N - W + i, splat(0.0f));
   }
-  for (int i = W; i < N - W; i += 4) {
-    store(hxx + i, load(pxx + i - 1) + load(pxx + i) + load(pxx + i + 1));
-    store(hxy + i, load(pxy + i - 1) + load(pxy + i) + load(pxy + i + 1));
-    store(hyy + i, load(pyy + i - 1) + load(pyy + i) + load(pyy + i + 1));
+  for (int y = 1; y < H - 1; ++y) {
+#pragma GCC unroll 16
+    for (int x = 0; x < W; x += 4) {
+      const int i = y * W + x;
+      store(hxx + i, load(pxx + i - 1) + load(pxx + i) + load(pxx + i + 1));
+      store(hxy + i, load(pxy + i - 1) + load(pxy + i) + load(pxy + i + 1));
+      store(hyy + i, load(pyy + i - 1) + load(pyy + i) + load(pyy + i + 1));
+    }
   }
   // The orientation tests on c2 = dd / r without the square root: c2 > C (C > 0) is
   // dd > 0 and dd^2 > C^2 r^2; c2 < Cmin (Cmin < 0) is dd < 0 and dd^2 > Cmin^2 r^2.
@@ -159,6 +167,7 @@ void phase_edges(const Frame<W, H>& f, float horizon_row, PhaseEdges<W, H>& e) {
   for (int y = 1; y < H - 1; ++y) {
     const float lever = horizon_row - static_cast<float>(y);
     if (lever < kMinLever && lever > -kMinLever) continue;
+#pragma GCC unroll 16
     for (int x = 0; x < W; x += 4) {
       const int i = y * W + x;
       const f32x4 m = load(m2 + i);
@@ -178,6 +187,7 @@ void phase_edges(const Frame<W, H>& f, float horizon_row, PhaseEdges<W, H>& e) {
       // Kept pixels are appended with their raw quantities (the lists double as scratch:
       // x, lever, Jxx - Jyy, Jxy, |g|^2, r^2, trace); the per-edge stage below turns them
       // into the edge parameters four edges at a time.
+#pragma GCC unroll 4
       for (int l = 0; l < 4; ++l) {
         if (!keep[l]) continue;
         const int k = e.n++;
@@ -242,6 +252,7 @@ void phase_edges(const Frame<W, H>& f, float horizon_row, PhaseEdges<W, H>& e) {
     __builtin_memcpy(&e.c1[k], &c1s, sizeof c1s);
     store(&e.u0[k], __builtin_convertvector(c0, f32x4) - xf);
   }
+#pragma GCC unroll 4
   for (int k = 0; k < e.n; ++k) e.total += e.w[k];  // in list order, as before
   for (int k = e.n; k < n4; ++k) {  // the pad: no weight, empty support
     e.w[k] = 0.0f;
