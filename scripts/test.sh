@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Quick start, part 2 (= CI, what .ci/run runs): install what is missing, build everything,
 # run every test:
-#   1. the aarch64 cross build and its whole suite under qemu-aarch64; the armhf build;
+#   1. the aarch64 cross build and its suite under qemu-aarch64 (all but the real-time and
+#      the 30-minute closed-loop tests, which run natively); the armhf build;
 #   2. the fuzz targets (clang + libFuzzer, ASan + UBSan), each for LRNAV_FUZZ_RUNS (100 000)
 #      executions from its checked-in seed corpus;
 #   3. a plain RelWithDebInfo host tree with only the programs of the tests that cannot run
 #      under a sanitizer (callgrind instruction budgets, LD_PRELOAD allocation counters, the
-#      VM tests, the bench contract) and those tests;
+#      VM tests, the bench contract, the passing closed-loop worlds) and those tests;
 #   4. a ThreadSanitizer tree with the tests that start threads (docs/reliability.md);
 #   5. the host suite: the whole suite under AddressSanitizer + UndefinedBehaviorSanitizer
 #      (-O1 -g) except the tests of step 3.
@@ -40,9 +41,12 @@ log=build/aarch64/ctest.log
 # (and the end-to-end commands built on them) miss their deadlines or hang: they run in the
 # native suite below; everything else (algorithms, parsers, state machines, CAN, camera
 # fakes, simulator, report) runs here. Death tests fork, and a forked child of qemu-user can
-# deadlock on qemu's own threads: they too run natively only.
+# deadlock on qemu's own threads: they too run natively only. The 30-minute closed loops
+# (label closed_loop: obstacle worlds, false stops) take minutes each under emulation and
+# test the controller's logic, not the target's code generation: they run natively (the ASan
+# suite and the plain tree below).
 realtime='^Links/DriverSim|^SimServe\.|^Tcp/DriverTcpOnly|^BaseFactory\.Tcp|^CmdBase|^Run\.|^ThreadedCamera|base_no_heap_after_connect|DeathTest'
-ctest --preset aarch64 -E "$realtime" >"$log" 2>&1 || { cat "$log"; echo "aarch64 tests failed"; exit 1; }
+ctest --preset aarch64 -E "$realtime" -LE closed_loop >"$log" 2>&1 || { cat "$log"; echo "aarch64 tests failed"; exit 1; }
 grep -E "tests passed|tests failed out of|Total Test time" "$log"
 step_done "aarch64 suite (qemu-aarch64)"
 
@@ -83,9 +87,12 @@ if [ "${LRNAV_CI_SANITIZERS:-1}" = 1 ]; then
   # the whole tree first.)
   cmake --preset ci-plain >/dev/null
   cmake --build --preset ci-plain --target lrnav lrnav_benchmarks lrnav_alloc_count lrnav_alloc_probe \
-    lrnav_base_alloc_probe lrnav_v4l2_vm_check lrnav_can_vm_check lrnav_can_sim_drives
+    lrnav_base_alloc_probe lrnav_v4l2_vm_check lrnav_can_vm_check lrnav_can_sim_drives \
+    lrnav_sim_closed_loop_pass_tests
   step_done "plain build (lrnav, benchmarks)"
-  plain='^(instruction_budget|alloc_counter_self_test|sim_steady_state_allocations|base_no_heap_after_connect_.*|vm_v4l2|vm_can|bench_cli_contract)$'
+  # Passing/ClosedLoop: the worlds that meet issue 4's targets, 30 simulated minutes each
+  # (registered disabled under sanitizers, where a run takes minutes).
+  plain='^(instruction_budget|alloc_counter_self_test|sim_steady_state_allocations|base_no_heap_after_connect_.*|vm_v4l2|vm_can|bench_cli_contract|Passing/ClosedLoop\..*)$'
   log=build/ci-plain/ctest.log
   ctest --preset ci-plain -R "$plain" >"$log" 2>&1 || { cat "$log"; failed+=("plain"); }
   grep -E "^ *[0-9]+/[0-9]+ Test" "$log" || true
