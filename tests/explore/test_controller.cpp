@@ -10,74 +10,14 @@
 
 #include "firmware/controller.h"
 #include "tests/explore/alloc_counter.h"
+#include "tests/support/fake_hal.h"
 
 namespace {
 
 using namespace lrnav;
 
-class FakeCamera final : public hal::Camera {
- public:
-  explicit FakeCamera(hal::Clock& c) : clock_(c) {}
-  Status start() override { st_.state = hal::CameraState::streaming; return {}; }
-  void stop() override { st_.state = hal::CameraState::closed; }
-  Status next_frame(hal::CapturedFrame& out, int32_t) override {
-    if (!deliver) { ++st_.stalls; return Errc::timeout; }
-    for (size_t i = 0; i < out.frame.px.size(); ++i) out.frame.px[i] = static_cast<uint8_t>((i * 37 + seq_) & 0xff);
-    out.t_us = clock_.now_us();
-    out.sequence = seq_++;
-    ++st_.frames;
-    return {};
-  }
-  hal::CameraStatus status() const override { return st_; }
-  bool deliver = true;
-  hal::CameraStatus st_{};
-
- private:
-  hal::Clock& clock_;
-  uint32_t seq_ = 0;
-};
-
-class FakeBase final : public hal::Base {
- public:
-  explicit FakeBase(hal::Clock& c) : clock_(c) {}
-  Status open() override { state = hal::BaseState::connected; return {}; }
-  void close() override { state = hal::BaseState::disconnected; }
-  Status enable_motors(bool on) override { motors = on; if (on) state = hal::BaseState::enabled; return {}; }
-  Status command_velocity(float v, float w) override { v_ = v; w_ = w; ++commands; return {}; }
-  // Obeys the last command (unicycle) while enabled and talking.
-  Status update(int64_t now) override {
-    const double dt = odo.t_us > 0 ? static_cast<double>(now - odo.t_us) * 1e-6 : 0.0;
-    const bool moving = motors && !silent && state == hal::BaseState::enabled;
-    odo.v_mps = moving ? v_ : 0.0f;
-    odo.w_radps = moving ? w_ : 0.0f;
-    odo.theta_rad += odo.w_radps * dt;
-    odo.x_m += odo.v_mps * dt * std::cos(odo.theta_rad);
-    odo.y_m += odo.v_mps * dt * std::sin(odo.theta_rad);
-    if (!silent) last_rx = now;
-    odo.t_us = now;
-    return {};
-  }
-  hal::Odometry odometry() const override { return odo; }
-  hal::BaseStatus status() const override {
-    hal::BaseStatus s;
-    s.state = state;
-    s.motors_enabled = motors;
-    s.last_rx_us = last_rx;
-    s.bumpers = bumper ? 1u : 0u;
-    return s;
-  }
-  float v_ = 0.0f, w_ = 0.0f;
-  int commands = 0;
-  bool silent = false;
-  bool bumper = false;
-  bool motors = false;
-  int64_t last_rx = 0;
-  hal::BaseState state = hal::BaseState::disconnected;
-  hal::Odometry odo{};
-
- private:
-  hal::Clock& clock_;
-};
+using fakes::FakeBase;
+using fakes::FakeCamera;
 
 class ScriptedPerception final : public fw::PerceptionStage {
  public:
@@ -99,7 +39,7 @@ fw::PerceptionSample corridor(float dist) {
 struct Rig {
   hal::ManualClock clock;
   FakeCamera cam{clock};
-  FakeBase base{clock};
+  FakeBase base;
   ScriptedPerception perc;
   hal::NullLog log;
   fw::Controller ctl{cam, base, clock, log, perc};
@@ -203,13 +143,13 @@ TEST(Controller, NoMotionBeforePerception) {
 TEST(Controller, CameraStallStopsWithin200msAndResumes) {
   Rig r;
   r.drive();
-  r.cam.deliver = false;
+  r.cam.stall = true;
   const double ms = r.ms_to_stop();
   EXPECT_GE(ms, 0.0);
   EXPECT_LE(ms, 200.0);
   EXPECT_TRUE(r.ctl.telemetry().faults & fw::fault_camera_stall);
   EXPECT_FALSE(r.ctl.telemetry().motion_allowed);
-  r.cam.deliver = true;
+  r.cam.stall = false;
   r.run(3.0);
   EXPECT_TRUE(r.ctl.telemetry().motion_allowed);
   EXPECT_GT(r.base.v_, 0.1f) << explore::state_name(r.ctl.telemetry().state) << " "
@@ -266,7 +206,7 @@ TEST(Controller, BackingOffAWallIsAllowedWhilePerceptionIsInvalid) {
   Rig r;
   r.drive();
   r.perc.sample.valid = false;
-  r.base.bumper = true;
+  r.base.bumpers = 1;
   float min_v = 0.0f, max_v_after = 0.0f;
   bool backed_off = false;
   const int64_t end = r.clock.now_us() + 3'000'000;
@@ -276,7 +216,7 @@ TEST(Controller, BackingOffAWallIsAllowedWhilePerceptionIsInvalid) {
     if (r.ctl.telemetry().state == explore::State::back_off) backed_off = true;
     if (r.clock.now_us() > t_fault) max_v_after = std::fmax(max_v_after, r.base.v_);
     min_v = std::fmin(min_v, r.base.v_);
-    if (backed_off) r.base.bumper = false;
+    if (backed_off) r.base.bumpers = 0;
   }
   EXPECT_TRUE(backed_off);
   EXPECT_TRUE(r.ctl.telemetry().faults & fw::fault_perception_invalid);
@@ -313,7 +253,7 @@ TEST(Controller, NoHeapOnTheTickPath) {
   r.run(10.0);
   r.perc.sample = corridor(1.2f);
   r.run(10.0);
-  r.cam.deliver = false;
+  r.cam.stall = true;
   r.run(1.0);
   test::count_allocations(false);
   EXPECT_EQ(test::allocations(), 0);

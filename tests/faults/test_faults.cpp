@@ -21,6 +21,7 @@
 #include "drivers/v4l2/fourcc.h"
 #include "drivers/v4l2/v4l2_camera.h"
 #include "tests/faults/fault_rig.h"
+#include "tests/support/fake_hal.h"
 #include "tests/v4l2/fake_v4l2_device.h"
 
 namespace lrnav::faults {
@@ -29,67 +30,8 @@ namespace {
 constexpr double kBoundMs = 200.0;
 
 // ---------------------------------------------------------------- HAL fakes
-// A camera that delivers a frame on every call unless told to stall.
-class FakeCamera final : public hal::Camera {
- public:
-  explicit FakeCamera(hal::Clock& c) : clock_(c) {}
-  Status start() override { st_.state = hal::CameraState::streaming; return {}; }
-  void stop() override { st_.state = hal::CameraState::closed; }
-  Status next_frame(hal::CapturedFrame& out, int32_t) override {
-    if (stall) { ++st_.stalls; return Errc::timeout; }
-    out.t_us = clock_.now_us();
-    out.sequence = seq_++;
-    ++st_.frames;
-    return {};
-  }
-  hal::CameraStatus status() const override { return st_; }
-  bool stall = false;
-  hal::CameraStatus st_{};
-
- private:
-  hal::Clock& clock_;
-  uint32_t seq_ = 0;
-};
-
-// A base that obeys the last command while enabled and answers every update.
-class FakeBase final : public hal::Base {
- public:
-  Status open() override { state = hal::BaseState::connected; return {}; }
-  void close() override { state = hal::BaseState::disconnected; }
-  Status enable_motors(bool on) override { motors = on; if (on) state = hal::BaseState::enabled; return {}; }
-  Status command_velocity(float v, float w) override { v_ = v; w_ = w; return {}; }
-  // Obeys the last command (unicycle) while enabled: the explorer's turns and scans end.
-  Status update(int64_t now) override {
-    const double dt = odo.t_us > 0 ? static_cast<double>(now - odo.t_us) * 1e-6 : 0.0;
-    odo.v_mps = motors ? v_ : 0.0f;
-    odo.w_radps = motors ? w_ : 0.0f;
-    odo.theta_rad += odo.w_radps * dt;
-    odo.x_m += odo.v_mps * dt * std::cos(odo.theta_rad);
-    odo.y_m += odo.v_mps * dt * std::sin(odo.theta_rad);
-    odo.t_us = now;
-    last_rx = now;
-    return {};
-  }
-  hal::Odometry odometry() const override { return odo; }
-  hal::BaseStatus status() const override {
-    hal::BaseStatus s;
-    s.state = state;
-    s.motors_enabled = motors;
-    s.last_rx_us = last_rx;
-    s.battery_v = battery_v;
-    s.stall_left = stall_left;
-    s.bumpers = bumpers;
-    return s;
-  }
-  float v_ = 0.0f, w_ = 0.0f;
-  bool motors = false;
-  int64_t last_rx = 0;
-  float battery_v = 12.8f;
-  bool stall_left = false;
-  uint8_t bumpers = 0;
-  hal::BaseState state = hal::BaseState::disconnected;
-  hal::Odometry odo{};
-};
+using lrnav::fakes::FakeBase;
+using lrnav::fakes::FakeCamera;
 
 struct FakeRig {
   hal::ManualClock clock;
