@@ -4,33 +4,33 @@ lrnav_add_gtest(lrnav_sim_tests SOURCES ${SIM_TEST_SOURCES} LIBS lrnav_drv_sim l
 # SimSession (firmware/sim_session.h) on its own: always runs.
 lrnav_add_gtest(lrnav_sim_session_tests SOURCES session_test.cpp LIBS lrnav_firmware lrnav_test_paths)
 
-# Closed loop per world: the controller (firmware) with the production perception.
-# LRNAV_SIM_CLOSED_LOOP=OFF registers them disabled (ctest lists them as "Not Run (Disabled)")
-# while the explorer does not meet the targets yet; docs/simulation.md has the figures.
+# A closed-loop test program: one source, the controller (firmware) with the production
+# perception; its gtest cases registered under the label closed_loop, disabled when ENABLED is
+# false (ctest lists them as "Not Run (Disabled)").
+function(lrnav_closed_loop_tests name source timeout enabled)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE lrnav_firmware lrnav_test_paths GTest::gtest GTest::gtest_main lrnav_warnings)
+  if(enabled)
+    set(props PROPERTIES TIMEOUT ${timeout} LABELS closed_loop)
+  else()
+    set(props PROPERTIES TIMEOUT ${timeout} LABELS closed_loop DISABLED TRUE)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 ${props})
+endfunction()
+
+# Closed loop per world. LRNAV_SIM_CLOSED_LOOP=OFF registers the worlds that do not meet the
+# targets yet disabled; docs/simulation.md has the figures.
 set(LRNAV_SIM_CLOSED_LOOP OFF CACHE BOOL "Run the closed-loop simulation tests in ctest")
-add_executable(lrnav_sim_closed_loop_tests closed_loop.cpp)
-target_link_libraries(lrnav_sim_closed_loop_tests PRIVATE lrnav_firmware lrnav_test_paths
-  GTest::gtest GTest::gtest_main lrnav_warnings)
-if(LRNAV_SIM_CLOSED_LOOP)
-  set(closed_loop_disabled FALSE)
-else()
-  set(closed_loop_disabled TRUE)
-endif()
-gtest_discover_tests(lrnav_sim_closed_loop_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 600 LABELS closed_loop DISABLED ${closed_loop_disabled})
-# The worlds and seeds that meet the targets (three runs, ~6 s of CPU each natively): always
-# run on a native build without sanitizers; under ASan or qemu-user they would take minutes.
-add_executable(lrnav_sim_closed_loop_pass_tests closed_loop.cpp)
-target_compile_definitions(lrnav_sim_closed_loop_pass_tests PRIVATE LRNAV_CLOSED_LOOP_PASSING)
-target_link_libraries(lrnav_sim_closed_loop_pass_tests PRIVATE lrnav_firmware lrnav_test_paths
-  GTest::gtest GTest::gtest_main lrnav_warnings)
+lrnav_closed_loop_tests(lrnav_sim_closed_loop_tests closed_loop.cpp 600 ${LRNAV_SIM_CLOSED_LOOP})
+# The worlds and seeds that meet the targets (~6 s of CPU each natively): always run on a
+# native build without sanitizers; under ASan or qemu-user they would take minutes.
 if(NOT CMAKE_CROSSCOMPILING AND NOT LRNAV_SANITIZE)
-  set(closed_loop_pass_disabled FALSE)
+  set(closed_loop_pass_enabled TRUE)
 else()
-  set(closed_loop_pass_disabled TRUE)
+  set(closed_loop_pass_enabled FALSE)
 endif()
-gtest_discover_tests(lrnav_sim_closed_loop_pass_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 600 LABELS closed_loop DISABLED ${closed_loop_pass_disabled})
+lrnav_closed_loop_tests(lrnav_sim_closed_loop_pass_tests closed_loop.cpp 600 ${closed_loop_pass_enabled})
+target_compile_definitions(lrnav_sim_closed_loop_pass_tests PRIVATE LRNAV_CLOSED_LOOP_PASSING)
 
 # The lrnav sim command line: options, CSV columns, JSON keys, bad input. The script runs the
 # binary directly, so it is registered for host builds only.
@@ -59,15 +59,6 @@ lrnav_add_gtest(lrnav_sim_safety_tests SOURCES safety_fault.cpp LIBS lrnav_firmw
 # default; those that do not meet their target yet are DISABLED_ in the source, with the
 # reason. LRNAV_SIM_OBSTACLE_LOOP=OFF registers them all disabled (slow trees).
 set(LRNAV_SIM_OBSTACLE_LOOP ON CACHE BOOL "Run the closed-loop obstacle and false-stop tests in ctest")
-add_executable(lrnav_sim_obstacle_loop_tests closed_loop_obstacles.cpp)
-target_link_libraries(lrnav_sim_obstacle_loop_tests PRIVATE lrnav_firmware lrnav_test_paths
-  GTest::gtest GTest::gtest_main lrnav_warnings)
-# DISABLED is set only when the option is off: a DISABLED FALSE here would also re-enable the
-# DISABLED_ cases that gtest_discover_tests registers disabled.
-if(LRNAV_SIM_OBSTACLE_LOOP)
-  gtest_discover_tests(lrnav_sim_obstacle_loop_tests DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT 1800 LABELS closed_loop)
-else()
-  gtest_discover_tests(lrnav_sim_obstacle_loop_tests DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT 1800 LABELS closed_loop DISABLED TRUE)
-endif()
+# DISABLED is set only when the option is off (inside the function): a DISABLED FALSE would
+# also re-enable the DISABLED_ cases that gtest_discover_tests registers disabled.
+lrnav_closed_loop_tests(lrnav_sim_obstacle_loop_tests closed_loop_obstacles.cpp 1800 ${LRNAV_SIM_OBSTACLE_LOOP})
