@@ -12,6 +12,7 @@
 
 #include "drivers/p3at_sim/sim_server.h"
 #include "tests/support/command.h"
+#include "tests/support/json_probe.h"
 
 namespace lrnav {
 namespace {
@@ -23,17 +24,8 @@ using Outcome = test::CommandResult;
 
 Outcome run_lrnav(const std::string& args) { return test::run_lrnav(args + " 2>/dev/null"); }
 
-// The number after "key": inside the object that starts at the first occurrence of scope.
-double json_number(const std::string& j, const std::string& scope, const std::string& key) {
-  size_t at = scope.empty() ? 0 : j.find("\"" + scope + "\"");
-  if (at == std::string::npos) return NAN;
-  at = j.find("\"" + key + "\"", at);
-  if (at == std::string::npos) return NAN;
-  at = j.find(':', at);
-  return std::strtod(j.c_str() + at + 1, nullptr);
-}
-
-bool has_key(const std::string& j, const std::string& key) { return j.find("\"" + key + "\":") != std::string::npos; }
+using test::json_has_key;
+using test::json_number;
 
 class CmdBase : public ::testing::Test {
  protected:
@@ -51,7 +43,7 @@ TEST_F(CmdBase, ForwardHalfAMetreJson) {
   ASSERT_EQ(r.status, 0) << r.out;
   for (const char* k : {"start", "end", "x_m", "y_m", "theta_deg", "battery_v", "motors_enabled", "robot", "name",
                         "class", "subclass"})
-    EXPECT_TRUE(has_key(r.out, k)) << k << " missing in " << r.out;
+    EXPECT_TRUE(json_has_key(r.out, k)) << k << " missing in " << r.out;
   EXPECT_NEAR(json_number(r.out, "start", "x_m"), 0.0, 1e-3);
   EXPECT_NEAR(json_number(r.out, "end", "x_m"), 0.5, 0.02) << r.out;
   EXPECT_NEAR(json_number(r.out, "end", "y_m"), 0.0, 0.005);

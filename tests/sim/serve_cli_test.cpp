@@ -29,6 +29,7 @@
 
 #include "drivers/p3at/protocol.h"
 #include "tests/support/command.h"
+#include "tests/support/json_probe.h"
 
 extern char** environ;
 
@@ -46,22 +47,8 @@ using Outcome = test::CommandResult;
 
 Outcome run_lrnav(const std::string& args) { return test::run_lrnav(args + " 2>&1"); }
 
-// The number after "key": after the first occurrence of "scope" (or from the start).
-double json_number(const std::string& j, const std::string& scope, const std::string& key) {
-  size_t at = scope.empty() ? 0 : j.find("\"" + scope + "\"");
-  if (at == std::string::npos) return NAN;
-  at = j.find("\"" + key + "\"", at);
-  if (at == std::string::npos) return NAN;
-  at = j.find(':', at);
-  return std::strtod(j.c_str() + at + 1, nullptr);
-}
-
-std::string json_string(const std::string& j, const std::string& key) {
-  size_t at = j.find("\"" + key + "\":");
-  if (at == std::string::npos) return "";
-  at = j.find('"', j.find(':', at)) + 1;
-  return j.substr(at, j.find('"', at) - at);
-}
+using test::json_number;
+using test::json_string;
 
 struct Row {
   double t = 0, x = 0, z = 0, yaw = 0, v = 0, w = 0;
