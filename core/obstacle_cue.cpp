@@ -39,7 +39,7 @@ float ObstacleCue<W, H>::row_free_m(int y) const {
 }
 
 template <int W, int H>
-ObstacleCueOutput ObstacleCue<W, H>::update(const Frame<W, H>& f, bool learn) {
+ObstacleCueOutput ObstacleCue<W, H>::update(const Frame<W, H>& f, FloorTeacher teacher) {
   constexpr int kRowsMax = H;
   std::array<uint16_t, kBins> count{};
   std::array<uint8_t, static_cast<size_t>(W * kRowsMax)> bin_of{};
@@ -99,7 +99,8 @@ ObstacleCueOutput ObstacleCue<W, H>::update(const Frame<W, H>& f, bool learn) {
     out.row = occupied;
     out.free_m = row_free_m(occupied);
   }
-  if (learn && occupied < 0) {
+  const bool learn = teacher == FloorTeacher::outside_clear || (teacher == FloorTeacher::self && occupied < 0);
+  if (learn) {
     const float a = std::clamp(cfg_.learn_rate, 0.0f, 1.0f);
     for (int i = 0; i < kBins; ++i) {
       float& q = q_[static_cast<size_t>(i)];

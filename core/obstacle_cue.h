@@ -50,18 +50,28 @@ struct ObstacleCueOutput {
   int row = -1;            // that row, -1 if none
 };
 
+// Who tells the floor model when it may learn from a frame.
+enum class FloorTeacher : uint8_t {
+  self,           // no outside opinion: learn from the frames the cue itself finds clear
+  outside_clear,  // another sensor (the sonars) sees the region's floor free: learn, whatever the cue sees
+  outside_busy,   // another sensor sees something within the region, or cannot tell: do not learn
+};
+
 template <int W, int H>
 class ObstacleCue {
  public:
   static constexpr int kBins = 16;
   void init(const ObstacleCueConfig& cfg);
   void reset();
-  // learn: the path is known to be clear (e.g. the sonars see nothing ahead): the floor model
-  // may adapt to this frame. Without an outside opinion pass true; the cue then learns only
-  // from frames it finds clear itself.
-  ObstacleCueOutput update(const Frame<W, H>& f, bool learn);
+  // teacher: whether the floor model may adapt to this frame. outside_clear lets a model that
+  // has drifted (or was learned from a wall) recover: with only self-teaching a model that
+  // finds every frame novel never learns again.
+  ObstacleCueOutput update(const Frame<W, H>& f, FloorTeacher teacher);
   // Floor distance (metres from the footprint's front) seen at the lower edge of row y.
   float row_free_m(int y) const;
+  // The far edge of the region: the floor distance of its top row. An outside sensor must see
+  // the path free at least this far for outside_clear.
+  float region_far_m() const { return row_free_m(top_ - 1); }
   const ObstacleCueConfig& config() const { return cfg_; }
 
  private:

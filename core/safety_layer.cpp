@@ -304,6 +304,21 @@ bool SafetyLayer::room_to_rotate(const SafetyInput& in, float margin_m) const {
   return true;
 }
 
+float SafetyLayer::sonar_free_ahead(const SafetyInput& in, float max_m) const {
+  SafetyInput sonar_only = in;
+  sonar_only.vision_valid = false;
+  std::array<Obstacle, kMaxObstacles> obs{};
+  const int n = collect_obstacles(sonar_only, 1.0f, obs);
+  const float hl = cfg_.footprint_length_m * 0.5f, hw = cfg_.footprint_width_m * 0.5f;
+  float best = std::isfinite(max_m) ? std::max(0.0f, max_m) : 0.0f;
+  for (int i = 0; i < n; ++i) {
+    if (obs[i].reason == SafetyReason::sonar_stale) return 0.0f;  // cannot tell
+    if (std::fabs(obs[i].y) > hw || obs[i].x < 0.0f) continue;    // beside or behind the path
+    best = std::min(best, std::max(0.0f, obs[i].x - hl));
+  }
+  return best;
+}
+
 uint32_t SafetyLayer::interventions() const {
   uint32_t n = 0;
   for (uint32_t c : counts_) n += c;

@@ -118,6 +118,11 @@ class SafetyLayer {
   // a wall passes within 0.1 m of it (issue 4: the explorer starts no side probe without
   // room; filter() itself still checks only the commanded 45 degrees with turn_margin_m).
   bool room_to_rotate(const SafetyInput& in, float margin_m) const;
+  // A query, no effect on filter(): how far the footprint could drive straight ahead before
+  // touching an echo point of the sonars alone (the vision cue is left out), up to max_m; 0
+  // when a forward transducer (or the whole ring) is stale. The vision cue's floor model
+  // learns only while this covers the floor its image region sees (firmware/controller.cpp).
+  float sonar_free_ahead(const SafetyInput& in, float max_m) const;
   SafetyAction last_action() const { return last_action_; }
   // Events since the last drain, oldest first; at most kEventCapacity are kept.
   static constexpr int kEventCapacity = 16;

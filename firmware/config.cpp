@@ -158,6 +158,7 @@ const Key kKeys[] = {
     LR_REAL("safety.blocked_after_s", safety.blocked_after_s, 0.5, 600.0),
     LR_BOOL("safety.vision_cue", safety.vision_cue),
     LR_REAL("safety.vision_kl_threshold_bits", safety.vision_kl_threshold_bits, 0.05, 4.0),
+    LR_REAL("safety.vision_learn_margin_m", safety.vision_learn_margin_m, 0.0, 2.0),
     LR_REAL("perception.gate_threshold", perception.gate_threshold, 0.0, 1.0),
     LR_STR("perception.calibration_file", perception.calibration_file, nullptr),
     LR_INT("scheduler.tick_hz", scheduler.tick_hz, 1, 200),

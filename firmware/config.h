@@ -65,6 +65,7 @@ struct SafetyConfig {
   double blocked_after_s = 8.0;         // a stop this long tells the explorer the path is blocked
   bool vision_cue = true;               // the vision obstacle cue (core/obstacle_cue.h)
   double vision_kl_threshold_bits = 0.60;
+  double vision_learn_margin_m = 0.20;  // the floor model learns while the sonars see this far past its region
 };
 
 struct PerceptionConfig {

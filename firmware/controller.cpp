@@ -54,6 +54,7 @@ Status validate(const ControllerConfig& c, const char** why) {
   else if (!(c.invalid_reverse_mps >= 0.0f && c.invalid_reverse_mps <= 0.5f))
     w = "invalid_reverse_mps must be 0..0.5";
   else if (!(c.rotate_room_m >= 0.0f && c.rotate_room_m <= 1.0f)) w = "rotate_room_m must be 0..1";
+  else if (!(c.cue_learn_margin_m >= 0.0f && c.cue_learn_margin_m <= 2.0f)) w = "cue_learn_margin_m must be 0..2";
   else if (!(c.safety.stop_distance_m >= 0.05f && c.safety.stop_distance_m <= 3.0f))
     w = "safety.stop_distance_m must be 0.05..3";
   else if (!(c.safety.slow_distance_m > c.safety.stop_distance_m && c.safety.slow_distance_m <= 5.0f))
@@ -222,11 +223,20 @@ void Controller::run_camera(int64_t now_us) {
   last_output_us_ = now_us;
   if (p.valid) last_valid_us_ = now_us;
   if (cfg_.vision_cue) {
-    // The floor model learns while the sonars see the path clear (or always, without sonars:
-    // the cue then learns only from frames it finds clear itself).
-    const bool clear = n_sonars_ == 0 || (tel_.safety.action == SafetyAction::pass &&
-                                          tel_.safety.free_m >= safety_.config().slow_distance_m);
-    tel_.cue = cue_.update(frame_.frame, clear);
+    // The floor model learns while the sonars see the straight path free beyond the floor the
+    // cue's region sees (then the region is floor, whatever the cue thinks: a model learned
+    // from a wall or a box recovers); not at all while they see something nearer or are stale.
+    // Without sonars the cue learns from the frames it finds clear itself.
+    FloorTeacher teacher = FloorTeacher::self;
+    if (n_sonars_ > 0) {
+      SafetyInput si;
+      si.t_us = now_us;
+      si.n_sonars = n_sonars_;
+      si.sonar = sonar_;
+      const float need = cue_.region_far_m() + cfg_.cue_learn_margin_m;
+      teacher = safety_.sonar_free_ahead(si, need) >= need ? FloorTeacher::outside_clear : FloorTeacher::outside_busy;
+    }
+    tel_.cue = cue_.update(frame_.frame, teacher);
     last_cue_us_ = now_us;
   }
 }

@@ -78,6 +78,9 @@ struct ControllerConfig {
   // issue 4's 0.15 m minimum clearance plus 0.02 m for the echo's position in its cone).
   float rotate_room_m = 0.17f;
   ObstacleCueConfig cue{};
+  // The cue's floor model learns while the sonars see the straight path free this far beyond
+  // the far edge of the cue's image region (the region is then floor).
+  float cue_learn_margin_m = 0.20f;
   bool vision_cue = true;               // false: sonars only
 };
 

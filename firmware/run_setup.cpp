@@ -91,6 +91,7 @@ bool make_run_setup(const Config& cfg, const std::string& config_path, RunSetup&
   c.safety.blocked_after_us = static_cast<int64_t>(sf.blocked_after_s * 1e6);
   c.vision_cue = sf.vision_cue;
   c.cue.kl_threshold_bits = static_cast<float>(sf.vision_kl_threshold_bits);
+  c.cue_learn_margin_m = static_cast<float>(sf.vision_learn_margin_m);
   c.cue.hfov_deg = static_cast<float>(cfg.camera.hfov_deg);
   const char* why = nullptr;
   if (!validate(c, &why)) {

@@ -17,9 +17,9 @@ void BM_ObstacleCue32(benchmark::State& state) {
   const Frame32 f = bench::frame32(7);
   ObstacleCue<32, 24> cue;
   cue.init(ObstacleCueConfig{});
-  cue.update(f, true);
+  cue.update(f, FloorTeacher::self);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(cue.update(f, true));
+    benchmark::DoNotOptimize(cue.update(f, FloorTeacher::self));
     benchmark::ClobberMemory();
   }
 }

@@ -2,7 +2,8 @@
 // The vision obstacle cue (core/obstacle_cue.h) on synthetic 32x24 frames: a noisy floor is
 // learned and not reported; a dark object standing on the floor is detected after
 // persist_frames with the free distance of the row where it meets the floor; an object whose
-// base is below the image makes the bottom row occupied; the cue learns only clear frames.
+// base is below the image makes the bottom row occupied; the cue learns only clear frames, and
+// a model learned from a wall recovers when the sonars see the floor free.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -40,7 +41,7 @@ TEST(ObstacleCue, LearnsTheFloorAndStaysQuietOnIt) {
   c.init(ObstacleCueConfig{});
   int detections = 0;
   for (int i = 0; i < 300; ++i) {
-    const ObstacleCueOutput o = c.update(corridor_frame(), true);
+    const ObstacleCueOutput o = c.update(corridor_frame(), FloorTeacher::self);
     EXPECT_TRUE(o.valid);
     detections += o.detected ? 1 : 0;
     if (i > 0) {
@@ -54,15 +55,15 @@ TEST(ObstacleCue, DetectsAnObjectOnTheFloorWithItsDistance) {
   ObstacleCueConfig cfg;
   Cue c;
   c.init(cfg);
-  for (int i = 0; i < 50; ++i) c.update(corridor_frame(), true);
+  for (int i = 0; i < 50; ++i) c.update(corridor_frame(), FloorTeacher::self);
   Frame<32, 24> f = corridor_frame();
   draw_object(f, 19, 10, 21);
-  ObstacleCueOutput o = c.update(f, true);
+  ObstacleCueOutput o = c.update(f, FloorTeacher::self);
   EXPECT_FALSE(o.detected) << "one frame is not enough (persist_frames = 2)";
   EXPECT_GT(o.kl_bits, cfg.kl_threshold_bits);
   f = corridor_frame();
   draw_object(f, 19, 10, 21);
-  o = c.update(f, true);
+  o = c.update(f, FloorTeacher::self);
   ASSERT_TRUE(o.detected);
   EXPECT_EQ(o.row, 19);
   // Flat floor: d = h f / (v - cy) at the row's lower edge, minus the camera's 0.10 m behind
@@ -73,7 +74,7 @@ TEST(ObstacleCue, DetectsAnObjectOnTheFloorWithItsDistance) {
   // The object closer: its base below the image, the bottom row occupied.
   f = corridor_frame();
   draw_object(f, 23, 8, 23);
-  o = c.update(f, true);
+  o = c.update(f, FloorTeacher::self);
   ASSERT_TRUE(o.detected);
   EXPECT_EQ(o.row, 23);
   EXPECT_LT(o.free_m, 1.1f);
@@ -82,18 +83,44 @@ TEST(ObstacleCue, DetectsAnObjectOnTheFloorWithItsDistance) {
 TEST(ObstacleCue, ObstacleFramesAreNotLearned) {
   Cue c;
   c.init(ObstacleCueConfig{});
-  for (int i = 0; i < 50; ++i) c.update(corridor_frame(), true);
+  for (int i = 0; i < 50; ++i) c.update(corridor_frame(), FloorTeacher::self);
   Frame<32, 24> f = corridor_frame();
   draw_object(f, 20, 12, 19);
   int detected = 0;
-  for (int i = 0; i < 200; ++i) detected += c.update(f, true).detected ? 1 : 0;
+  for (int i = 0; i < 200; ++i) detected += c.update(f, FloorTeacher::self).detected ? 1 : 0;
   EXPECT_EQ(detected, 199) << "a standing obstacle stays detected";
   // Without permission to learn, even a changed floor is not adopted.
   Cue d;
   d.init(ObstacleCueConfig{});
-  d.update(corridor_frame(), true);
-  for (int i = 0; i < 100; ++i) d.update(f, false);
-  EXPECT_TRUE(d.update(f, false).detected);
+  d.update(corridor_frame(), FloorTeacher::self);
+  for (int i = 0; i < 100; ++i) d.update(f, FloorTeacher::outside_busy);
+  EXPECT_TRUE(d.update(f, FloorTeacher::outside_busy).detected);
+}
+
+// A model learned from the wrong surface (the robot started facing a wall at 1 m: the whole
+// region wall) finds every floor frame novel, so with self-teaching alone it never learns
+// again; the sonars' word that the floor is free (outside_clear) brings it back.
+TEST(ObstacleCue, AModelLearnedFromAWallRecoversWhenTheSonarsSeeTheFloorFree) {
+  Frame<32, 24> wall;
+  for (int y = 0; y < 24; ++y)
+    for (int x = 0; x < 32; ++x) wall.at(x, y) = static_cast<uint8_t>(200 + noise(4));
+  Cue selfish, taught;
+  for (Cue* c : {&selfish, &taught}) {
+    c->init(ObstacleCueConfig{});
+    c->update(wall, FloorTeacher::self);
+  }
+  int self_detected = 0, taught_detected = 0;
+  for (int i = 0; i < 100; ++i) {
+    self_detected += selfish.update(corridor_frame(), FloorTeacher::self).detected ? 1 : 0;
+    taught_detected += taught.update(corridor_frame(), FloorTeacher::outside_clear).detected ? 1 : 0;
+  }
+  EXPECT_EQ(self_detected, 99) << "self-teaching alone stays locked on the wall";
+  EXPECT_LT(taught_detected, 50);
+  EXPECT_FALSE(taught.update(corridor_frame(), FloorTeacher::outside_clear).detected);
+  EXPECT_FALSE(taught.update(corridor_frame(), FloorTeacher::outside_busy).detected);
+  // The region's far edge: the upper edge of its top row (row 16 at 32x24), 2.9 m ahead.
+  const float focal = 16.0f / std::tan(28.0f * 3.14159265f / 180.0f);
+  EXPECT_NEAR(taught.region_far_m(), 0.45f * focal / (15.5f - 11.5f) - 0.10f, 1e-4f);
 }
 
 TEST(ObstacleCue, SmallerFramesWork) {
@@ -103,7 +130,7 @@ TEST(ObstacleCue, SmallerFramesWork) {
   for (int i = 0; i < 10; ++i) {
     for (int y = 0; y < 12; ++y)
       for (int x = 0; x < 16; ++x) f.at(x, y) = static_cast<uint8_t>(y < 6 ? 170 : 110);
-    EXPECT_FALSE(c.update(f, true).detected);
+    EXPECT_FALSE(c.update(f, FloorTeacher::self).detected);
   }
 }
 

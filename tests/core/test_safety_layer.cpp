@@ -317,6 +317,25 @@ TEST_F(Safety, NonFiniteCommandsBecomeZeroAndSpeedIsClamped) {
 }
 
 
+// sonar_free_ahead: the straight path's free distance from the sonars alone, capped at
+// max_m; echoes beside the path do not shorten it, the vision cue is left out, a stale
+// forward transducer makes it 0.
+TEST_F(Safety, SonarFreeAheadSeesOnlyTheStraightPathAndIgnoresTheVisionCue) {
+  EXPECT_FLOAT_EQ(layer.sonar_free_ahead(clear_input(1000, 0, 0), 3.0f), 3.0f);
+  EXPECT_NEAR(layer.sonar_free_ahead(obstacle_ahead(1000, 0, 1.0f), 3.0f), 1.0f, 0.02f);
+  SafetyInput wall = clear_input(1000, 0, 0);
+  for (int i : {0, 15}) wall.sonar[i].range_m = 0.3f;  // a wall alongside, 0.3 m from the side
+  EXPECT_FLOAT_EQ(layer.sonar_free_ahead(wall, 3.0f), 3.0f);
+  SafetyInput seen = clear_input(1000, 0.3f, 0);
+  seen.vision_valid = true;
+  seen.vision_free_m = 0.5f;
+  EXPECT_FLOAT_EQ(layer.sonar_free_ahead(seen, 3.0f), 3.0f);
+  SafetyInput stale = clear_input(2'000'000, 0, 0);
+  stale.sonar[3].t_us = 1000;
+  EXPECT_FLOAT_EQ(layer.sonar_free_ahead(stale, 3.0f), 0.0f);
+  EXPECT_FLOAT_EQ(layer.sonar_free_ahead(clear_input(1000, 0, 0), std::nanf("")), 0.0f);
+}
+
 // room_to_rotate: a wall alongside (the left side transducers 0 and 15, at y = 0.136 m,
 // reading the distance to it) leaves room to turn in place only when it is beyond the circle
 // the corners sweep (0.350 m from the centre) plus the margin; a stale transducer is an

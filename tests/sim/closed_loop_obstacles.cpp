@@ -145,9 +145,11 @@ INSTANTIATE_TEST_SUITE_P(DISABLED_Worlds, FalseStops,
 
 // The vision cue against the truth, frame by frame: "an obstacle ahead" when the footprint,
 // pushed straight ahead, touches a box or a person within 0.2..2.0 m (what the lower image
-// region sees); "clear" when it does not within 3 m. Detection rate = detected / ahead;
-// false detections = detected / clear.
-double true_free_ahead(const SimSession& s, double max_m) {
+// region sees); "clear" when it touches nothing, wall or obstacle, within 3 m; frames with
+// only a wall within 3 m (a corridor's end: not floor either) are counted apart and printed.
+// Detection rate = detected / ahead; false detections = detected / clear.
+// with_walls: a wall counts too (the end wall of a corridor is not floor either).
+double true_free_ahead(const SimSession& s, double max_m, bool with_walls) {
   sim::Footprint f = s.base().footprint();
   const double yaw = f.yaw_deg * 3.14159265358979323846 / 180.0;
   const double x0 = f.x_m, z0 = f.z_m;
@@ -155,6 +157,7 @@ double true_free_ahead(const SimSession& s, double max_m) {
     f.x_m = x0 + d * std::sin(yaw);
     f.z_m = z0 + d * std::cos(yaw);
     if (s.obstacles().clearance(f) <= 0.0) return d;
+    if (with_walls && s.map().clearance(f) <= 0.0) return d;
   }
   return 1e9;
 }
@@ -172,37 +175,45 @@ TEST_P(VisionCue, DetectionAndFalseDetectionRates) {
   hal::NullLog log;
   SimSession s(world, SimSessionOptions{}, cpu, log);
   ASSERT_TRUE(s.start(std::move(perception)).ok());
-  int ahead = 0, hit = 0, clear = 0, false_hit = 0;
+  int ahead = 0, hit = 0, clear = 0, false_hit = 0, wall = 0, wall_hit = 0;
   while (s.sim_seconds() < c.minutes * 60.0) {
     s.step();
     const Telemetry& t = s.controller().telemetry();
     if (!t.new_frame || !t.cue.valid) continue;
-    const double d = true_free_ahead(s, 3.0);
+    const double d = true_free_ahead(s, 3.0, false);
+    const double dw = true_free_ahead(s, 3.0, true);
     if (d >= 0.2 && d <= 2.0) {
       ++ahead;
       hit += t.cue.detected ? 1 : 0;
-    } else if (d > 3.0) {
+    } else if (dw > 3.0) {
       ++clear;
       false_hit += t.cue.detected ? 1 : 0;
+    } else if (d > 3.0) {
+      ++wall;
+      wall_hit += t.cue.detected ? 1 : 0;
     }
   }
+
   s.stop();
   const double rate = ahead ? static_cast<double>(hit) / ahead : 0.0;
   const double false_rate = clear ? static_cast<double>(false_hit) / clear : 0.0;
-  std::printf("%s: vision cue detected %d of %d frames with an obstacle ahead (%.3f), %d false of %d clear (%.4f)\n",
-              c.world, hit, ahead, rate, false_hit, clear, false_rate);
+  std::printf("%s: vision cue detected %d of %d frames with an obstacle ahead (%.3f), %d false of %d clear (%.4f), "
+              "%d of %d with only a wall within 3 m\n",
+              c.world, hit, ahead, rate, false_hit, clear, false_rate, wall_hit, wall);
   RecordProperty("detection_rate", std::to_string(rate));
   RecordProperty("false_detection_rate", std::to_string(false_rate));
   RecordProperty("frames_with_obstacle_ahead", std::to_string(ahead));
+  RecordProperty("wall_ahead_detection_rate", std::to_string(wall ? static_cast<double>(wall_hit) / wall : 0.0));
   EXPECT_LE(false_rate, 0.05);
+  // Where the robot meets obstacles, the cue sees most of them (the sonars see the rest).
+  if (ahead >= 100) {
+    EXPECT_GE(rate, 0.40);
+  }
 }
 
-INSTANTIATE_TEST_SUITE_P(Worlds, VisionCue, ::testing::Values(Case{"door_crossing.toml", 10.0}), name_of);
-// Not met since main's perception of 2026-12-13 22:20 UTC (merged): the false-detection rate
-// depends on where the explorer drives; boxes_corridor 5.1 %, oncoming_person 7.9 % of the
-// clear frames (bound 5 %). Run them with --gtest_also_run_disabled_tests.
-INSTANTIATE_TEST_SUITE_P(DISABLED_Worlds, VisionCue,
-                         ::testing::Values(Case{"boxes_corridor.toml", 10.0}, Case{"oncoming_person.toml", 10.0}),
+INSTANTIATE_TEST_SUITE_P(Worlds, VisionCue,
+                         ::testing::Values(Case{"door_crossing.toml", 10.0}, Case{"boxes_corridor.toml", 10.0},
+                                           Case{"oncoming_person.toml", 10.0}),
                          name_of);
 
 }  // namespace
