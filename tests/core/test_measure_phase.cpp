@@ -17,9 +17,14 @@
 namespace lrnav {
 namespace {
 
-// Double-precision reference of the aggregate-phase score (same edge selection rules).
+// Double-precision reference of the aggregate phase (same edge selection rules): the edge
+// pixels with their weight |g| c and edge direction, then the score of a column.
+struct RefEdge {
+  double x, y, w, ex, ey;
+};
+
 template <int W, int H>
-double reference_score(const Frame<W, H>& f, double yh, double xv, double* total = nullptr, int* edges = nullptr) {
+std::vector<RefEdge> reference_edges(const Frame<W, H>& f, double yh) {
   std::array<double, W * H> gx{}, gy{};
   double maxm = 0;
   for (int y = 1; y < H - 1; ++y)
@@ -30,7 +35,7 @@ double reference_score(const Frame<W, H>& f, double yh, double xv, double* total
       maxm = std::max(maxm, std::hypot(gx[y * W + x], gy[y * W + x]));
     }
   const double thr = std::max(30.0, 0.15 * maxm);
-  double s = 0;
+  std::vector<RefEdge> edges;
   for (int y = 1; y < H - 1; ++y) {
     if (std::fabs(yh - y) < 1.5) continue;
     for (int x = 1; x < W - 1; ++x) {
@@ -48,15 +53,26 @@ double reference_score(const Frame<W, H>& f, double yh, double xv, double* total
       const double t = 0.5 * std::atan2(2 * jxy, jxx - jyy);  // gradient orientation
       const double ex = -std::sin(t), ey = std::cos(t);
       if (std::fabs(ex) < std::sin(15 * M_PI / 180) || std::fabs(ey) < std::sin(10 * M_PI / 180)) continue;
-      if (total) *total += m * (r / (jxx + jyy));
-      if (edges) ++*edges;
-      const double vx = xv - x, vy = yh - y;
-      const double sa = (ex * vy - ey * vx) / std::hypot(vx, vy);
-      const double k = 1 - (sa * sa) / std::pow(std::sin(12 * M_PI / 180), 2);
-      if (k > 0) s += m * (r / (jxx + jyy)) * k;
+      edges.push_back({static_cast<double>(x), static_cast<double>(y), m * (r / (jxx + jyy)), ex, ey});
     }
   }
+  return edges;
+}
+
+double reference_score(const std::vector<RefEdge>& edges, double yh, double xv) {
+  double s = 0;
+  for (const RefEdge& e : edges) {
+    const double vx = xv - e.x, vy = yh - e.y;
+    const double sa = (e.ex * vy - e.ey * vx) / std::hypot(vx, vy);
+    const double k = 1 - (sa * sa) / std::pow(std::sin(12 * M_PI / 180), 2);
+    if (k > 0) s += e.w * k;
+  }
   return s;
+}
+
+template <int W, int H>
+double reference_score(const Frame<W, H>& f, double yh, double xv) {
+  return reference_score(reference_edges<W, H>(f, yh), yh, xv);
 }
 
 TEST(MeasurePhase, ScoreMatchesDoubleReferenceOnRandomAndFanFrames) {
@@ -136,12 +152,12 @@ ColumnEstimate reference_measure(const Frame<W, H>& f, double yh, bool& tie) {
   ColumnEstimate est;
   tie = false;
   if (!informative(frame_stats(f))) return est;
+  const std::vector<RefEdge> edges = reference_edges<W, H>(f, yh);
   double total = 0;
-  int edges = 0;
+  for (const RefEdge& e : edges) total += e.w;
+  if (edges.size() < 3 || !(total > 0)) return est;
   std::array<double, W> prof{};
-  prof[0] = reference_score<W, H>(f, yh, 0.0, &total, &edges);
-  if (edges < 3 || !(total > 0)) return est;
-  for (int c = 1; c < W; ++c) prof[c] = reference_score<W, H>(f, yh, c);
+  for (int c = 0; c < W; ++c) prof[c] = reference_score(edges, yh, c);
   auto close = [](double a, double b) { return std::fabs(a - b) <= 1e-4 * std::max(std::fabs(a), 1e-9); };
   int best = 0;
   for (int c = 1; c < W; ++c)
@@ -149,7 +165,7 @@ ColumnEstimate reference_measure(const Frame<W, H>& f, double yh, bool& tie) {
   for (int c = 0; c < W; ++c)
     if (c != best && close(prof[c], prof[best])) tie = true;
   std::array<double, 9> fs{};
-  for (int j = 0; j < 9; ++j) fs[j] = reference_score<W, H>(f, yh, best + 0.125 * (j - 4));
+  for (int j = 0; j < 9; ++j) fs[j] = reference_score(edges, yh, best + 0.125 * (j - 4));
   int fb = 0;
   for (int j = 1; j < 9; ++j)
     if (fs[j] > fs[fb]) fb = j;
