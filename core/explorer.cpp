@@ -1083,7 +1083,11 @@ Command Explorer::step(const Input& in) {
         enter(State::stop_at_end, Reason::turn_timeout, t);
       } else {
         c.v_mps = cfg_.approach_speed_mps;
-        if (p.valid && p.heading_valid) c.w_radps = cfg_.heading_gain * p.heading_deg * kDeg;
+        // Near the end wall the perceived heading is pulled towards the junction's open side
+        // (tens of degrees: the robot turned up to 90 deg while creeping 0.5 m and then probed
+        // along the wrong axes): steer on the snapped odometric frame once it is aligned.
+        if (have_axis_) c.w_radps = cfg_.heading_gain * odo_heading_deg() * kDeg;
+        else if (p.valid && p.heading_valid) c.w_radps = cfg_.heading_gain * p.heading_deg * kDeg;
       }
       break;
     }

@@ -296,6 +296,31 @@ TEST(Explorer, ApproachCreepsToTheTurnPointByOdometry) {
   EXPECT_NEAR(h.odom.x_m - x0, 1.4 - h.cfg.turn_distance_m, 0.12);
 }
 
+// Near the end wall the perceived heading is pulled towards a junction's open side: once the
+// snapped odometric frame is aligned the approach holds it instead of turning with the pull.
+TEST(Explorer, ApproachSteersOnTheOdometricFrameNotOnAPulledHeading) {
+  Harness h;
+  h.to_follow();
+  h.run(0.5);  // agreeing frames align the snapped frame
+  h.p = Harness::corridor(1.4f, 30.0f);  // pulled 30 deg to the right of the axis
+  ASSERT_TRUE(h.run_until(State::approach, 1.0));
+  double max_dev = 0.0;
+  while (h.ex.state() == State::approach) {
+    h.step();
+    max_dev = std::fmax(max_dev, std::fabs(h.odom.theta_rad));
+  }
+  EXPECT_TRUE(h.saw(State::approach, State::stop_at_end, Reason::at_turn_point));
+  EXPECT_LT(max_dev, 2.0 * kDeg) << "the pulled heading (would be a CCW turn) must not steer";
+
+  Harness g;  // no aligned frame yet (no follow frames past the settle time): the perception steers
+  ASSERT_TRUE(g.run_until(State::follow, 2.0));
+  g.p = Harness::corridor(1.4f, 20.0f);
+  g.run(g.cfg.follow_settle_s + 0.1);
+  ASSERT_TRUE(g.run_until(State::approach, 1.0));
+  g.step();
+  EXPECT_GT(g.cmd.w_radps, 0.0f);
+}
+
 TEST(Explorer, ApproachEndsWhenTheEstimateReachesTheTurnPoint) {
   Harness h;
   h.to_follow();
