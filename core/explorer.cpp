@@ -128,6 +128,7 @@ Status validate(const ExplorerConfig& c, const char** why) {
   else if (c.side_cue_frames < 0 || c.side_cue_frames > 1000) w = "side_cue_frames must be 0..1000";
   else if (!in(c.side_cue_ahead_m, 0.0f, 10.0f)) w = "side_cue_ahead_m must be 0..10";
   else if (!in(c.probe_align_max_deg, 0.0f, 45.0f)) w = "probe_align_max_deg must be 0..45";
+  else if (!in(c.branch_match_radius_m, 0.2f, 10.0f)) w = "branch_match_radius_m must be 0.2..10";
   else if (!in(c.heading_snap_gain, 0.0f, 1.0f)) w = "heading_snap_gain must be 0..1";
   else if (!in(c.heading_agree_deg, 0.5f, 45.0f)) w = "heading_agree_deg must be 0.5..45";
   else if (!in(c.heading_trust_s, 0.0f, 30.0f)) w = "heading_trust_s must be 0..30";
@@ -190,6 +191,8 @@ void Explorer::reset(int64_t t_us) {
   blocked_back_ = 0;
   reset_lateral();
   next_left_first_ = cfg_.probe_left_first;
+  branches_.init(BranchMemoryConfig{cfg_.branch_memory, cfg_.branch_match_radius_m});
+  branch_place_ = -1;
   ring_head_ = ring_count_ = 0;
   scan_n_ = 0;
   est_x_ = est_y_ = theta_off_ = 0.0;
@@ -488,6 +491,24 @@ Command Explorer::follow(const Input& in) {
   return c;
 }
 
+// At an end stop: the side to probe first. The branch memory's choice (the exit taken least
+// often, then least recently, from this place; a known wall last), else the alternation.
+void Explorer::choose_end_probe_order() {
+  const bool alt_left = next_left_first_;
+  next_left_first_ = !next_left_first_;
+  left_first_ = alt_left;
+  branch_place_ = -1;
+  if (!cfg_.branch_memory) return;
+  const bool known = branches_.find(static_cast<float>(est_x_), static_cast<float>(est_y_)) >= 0;
+  branch_place_ = branches_.visit(static_cast<float>(est_x_), static_cast<float>(est_y_));
+  if (!known || branch_place_ < 0) return;
+  ++stats_.branch_revisits;
+  const int fwd = dir_index(pose_theta());
+  const int left = (fwd + 1) % 4, right = (fwd + 3) % 4;
+  left_first_ = branches_.prefer(branch_place_, left, right, alt_left ? left : right) == left;
+  if (left_first_ != alt_left) ++stats_.branch_reordered;
+}
+
 void Explorer::finish_probe_side(const Input& in) {
   const float h = sample_n_ > 0 ? sample_sum_ / static_cast<float>(sample_n_) : in.percept.entropy;
   if (mid_probe_) {
@@ -495,6 +516,9 @@ void Explorer::finish_probe_side(const Input& in) {
     return;
   }
   const double side = left_first_ ? 1.0 : -1.0;  // CCW sign of the first side
+  const int facing = dir_index(pose_theta());
+  branches_.note_probe(branch_place_, facing, side_open(h));
+  if (side_open(h)) branches_.note_taken(branch_place_, facing);
   if (state_ == State::probe_first) {
     h_first_ = h;
     if (side_open(h)) {
@@ -846,7 +870,10 @@ bool Explorer::side_probe_point(const Input& in) {
   travelled_ = 0.0;
   cue_probe_ = cue_due;
   // Probed here before and both sides were walls: no need to stop again.
-  const int k = find_place(est_x_, est_y_, static_cast<double>(cfg_.side_memory_radius_m), false);
+  // The radius is at most half the probe interval: the previous point of this pass never matches.
+  const double radius = std::fmin(static_cast<double>(cfg_.side_memory_radius_m),
+                                  0.5 * static_cast<double>(cfg_.side_probe_interval_m));
+  const int k = find_place(est_x_, est_y_, radius, false);
   if (k >= 0 && places_[static_cast<size_t>(k)].open == 0 && places_[static_cast<size_t>(k)].probed != 0) {
     ++stats_.memory_hits;
     prev_open_ = 0;
@@ -892,7 +919,7 @@ void Explorer::finish_side_probe(const Input& in, float h) {
     const double ax = static_cast<double>(fwd) * kPi / 2.0;  // in the snapped frame
     const double cx = static_cast<double>(pl.x) + cfg_.side_advance_m * std::cos(ax);
     const double cy = static_cast<double>(pl.y) + cfg_.side_advance_m * std::sin(ax);
-    int ck = find_place(cx, cy, 1.0, true);
+    int ck = find_place(cx, cy, static_cast<double>(cfg_.branch_match_radius_m), true);
     if (ck < 0 && n_places_ < kSidePlaces) {
       ck = n_places_++;
       places_[static_cast<size_t>(ck)] = Place{static_cast<float>(cx), static_cast<float>(cy), fresh, 0, {}};
@@ -1121,8 +1148,7 @@ Command Explorer::step(const Input& in) {
           scan_for_junction_ = true;
           start_scan(Reason::stopped, t);
         } else {
-          left_first_ = next_left_first_;
-          next_left_first_ = !next_left_first_;
+          choose_end_probe_order();
           start_turn(State::probe_first, (left_first_ ? kPi / 2.0 : -kPi / 2.0) + axis_correction(), Reason::stopped, t);
         }
       }

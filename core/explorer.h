@@ -20,6 +20,7 @@
 #include <array>
 #include <cstdint>
 
+#include "core/branch_memory.h"
 #include "core/status.h"
 
 namespace lrnav::explore {
@@ -206,7 +207,11 @@ struct ExplorerConfig {
   float side_edge_step_m = 0.4f;      // edge search: step between probes of the chosen side (0 = off)
   int side_edge_max_steps = 8;
   float side_edge_timeout_s = 90.0f;
-  float side_memory_radius_m = 0.5f;  // no new probe this close to a point with walls both sides
+  // No new probe this close to a point probed before with walls both sides (at most half of
+  // side_probe_interval_m is used). 1.5 m: on a second pass the probe points fall anywhere
+  // between the first pass' ones (odometry drifts metres over a loop), and with 0.5 m a pass
+  // through a known corridor stopped every 3 m again (grid 0.60 -> 0.99 coverage, seed 1).
+  float side_memory_radius_m = 1.5f;
   // Opening cue: near a side opening the perception's heading is pulled 10-50 deg towards it
   // for seconds (in the simulated worlds a disagreement with the odometric heading of more than
   // heading_agree_deg had an opening within 2.5 m ahead on 99 % of follow frames). After
@@ -220,6 +225,11 @@ struct ExplorerConfig {
   // on the perceived heading instead, when it agreed with odometry, did no better.)
   float probe_align_max_deg = 20.0f;
   float side_cue_ahead_m = 2.0f;
+  // Branch memory at ends (core/branch_memory.h): the side probed first at an end stop is the
+  // exit taken least often (then least recently) from that place, a side found a wall there is
+  // probed last; the alternation of probe_left_first decides only a tie. false: alternation only.
+  bool branch_memory = true;
+  float branch_match_radius_m = 2.0f; // an end stop this close to a remembered one is that place
   uint32_t seed = 0x9e3779b9u;        // tie-breaks between equally taken directions
   float heading_snap_gain = 0.01f;    // odometric heading pulled onto the corridor axes per frame (0.05 let
                                       // a slowly growing pull near an opening drag the frame along)
@@ -299,6 +309,8 @@ struct ExplorerStats {
   uint32_t false_ends = 0;           // short distances not taken as an end: the way ahead is open
   uint32_t probes_deferred = 0;      // side-probe points passed on: no room to turn in place
   uint32_t room_back_offs = 0;       // end stops that reversed for room to turn (make_room)
+  uint32_t branch_revisits = 0;      // end stops at a place the branch memory knew
+  uint32_t branch_reordered = 0;     // ... where it changed the probe order from the alternation
   uint32_t state_entries[kStateCount] = {};
 };
 
@@ -331,6 +343,7 @@ class Explorer {
   [[nodiscard]] double pose_y() const { return est_y_; }
   [[nodiscard]] double pose_theta() const { return theta_ + theta_off_; }
   [[nodiscard]] int side_places() const { return n_places_; }
+  [[nodiscard]] const BranchMemory& branch_memory() const { return branches_; }
   // Entropy references used by the probe decision.
   [[nodiscard]] float corridor_entropy() const { return h_corridor_; }
   [[nodiscard]] float wall_entropy() const { return h_wall_; }
@@ -350,6 +363,7 @@ class Explorer {
   void start_scan(Reason r, int64_t t_us);
   void finish_scan(const Input& in);
   void finish_probe_side(const Input& in);
+  void choose_end_probe_order();
   [[nodiscard]] float side_threshold() const;
   [[nodiscard]] bool side_open(float h) const;
   [[nodiscard]] float elapsed_s(int64_t t_us) const;
@@ -455,6 +469,8 @@ class Explorer {
   int sample_n_ = 0;
   float h_first_ = 0.0f;
   float h_second_ = 0.0f;
+  BranchMemory branches_{};    // ends and the exits taken from them (branch_memory)
+  int branch_place_ = -1;      // ... the entry of the current end stop
   bool left_first_ = true;     // side probed first at this end
   bool next_left_first_ = true;
 

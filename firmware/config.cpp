@@ -167,6 +167,9 @@ const Key kKeys[] = {
     LR_INT("scheduler.budget_explorer_us", scheduler.budget_explorer_us, 10, 1000000),
     LR_INT("scheduler.budget_base_us", scheduler.budget_base_us, 10, 1000000),
     LR_INT("scheduler.budget_log_us", scheduler.budget_log_us, 10, 1000000),
+    LR_BOOL("explorer.branch_memory", explorer.branch_memory),
+    LR_REAL("explorer.branch_match_radius_m", explorer.branch_match_radius_m, 0.2, 10.0),
+    LR_REAL("explorer.side_memory_radius_m", explorer.side_memory_radius_m, 0.0, 5.0),
 };
 
 #undef LR_REAL

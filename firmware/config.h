@@ -88,6 +88,13 @@ struct LogConfig {
   int status_interval_s = 5;          // STATUS= line, status log line and task statistics
 };
 
+// The explorer's memory of places (core/branch_memory.h, ExplorerConfig in core/explorer.h).
+struct ExplorerTuning {
+  bool branch_memory = true;            // end stops: probe the exit taken least first
+  double branch_match_radius_m = 2.0;   // an end stop this close to a remembered one is that place
+  double side_memory_radius_m = 1.5;    // no side probe this close to one that found walls both sides
+};
+
 struct Config {
   std::string log_level = "info";  // error, warning, notice, info, debug
   LogConfig log;
@@ -96,6 +103,7 @@ struct Config {
   SafetyConfig safety;
   PerceptionConfig perception;
   SchedulerConfig scheduler;
+  ExplorerTuning explorer;
 };
 
 struct ConfigError {

@@ -78,6 +78,9 @@ bool make_run_setup(const Config& cfg, const std::string& config_path, RunSetup&
   c.explorer.max_speed_mps = static_cast<float>(cfg.base.max_speed_mps);
   c.explorer.max_turn_dps = static_cast<float>(cfg.base.max_turn_dps);
   c.explorer.approach_speed_mps = std::min(c.explorer.approach_speed_mps, c.explorer.max_speed_mps);
+  c.explorer.branch_memory = cfg.explorer.branch_memory;
+  c.explorer.branch_match_radius_m = static_cast<float>(cfg.explorer.branch_match_radius_m);
+  c.explorer.side_memory_radius_m = static_cast<float>(cfg.explorer.side_memory_radius_m);
   const fw::SafetyConfig& sf = cfg.safety;
   c.safety.stop_distance_m = static_cast<float>(sf.stop_distance_m);
   c.safety.slow_distance_m = static_cast<float>(sf.slow_distance_m);

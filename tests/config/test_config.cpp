@@ -175,5 +175,21 @@ TEST(Config, ResolvesPathsFromTheConfigurationFolder) {
   EXPECT_EQ(resolve_config_path("lrnav.toml", ""), "");
 }
 
+// The explorer's memory keys (docs/configuration.md, [explorer]; run_setup.cpp hands them to the
+// controller's ExplorerConfig) load with their defaults; out-of-range values are named.
+TEST(Config, ExplorerMemoryKeys) {
+  const Loaded d = load("");
+  EXPECT_TRUE(d.cfg.explorer.branch_memory);
+  EXPECT_DOUBLE_EQ(d.cfg.explorer.branch_match_radius_m, 2.0);
+  EXPECT_DOUBLE_EQ(d.cfg.explorer.side_memory_radius_m, 1.5);
+  const Loaded l = load("[explorer]\nbranch_memory = false\nbranch_match_radius_m = 3.5\nside_memory_radius_m = 0.5\n");
+  ASSERT_TRUE(l.ok);
+  EXPECT_FALSE(l.cfg.explorer.branch_memory);
+  EXPECT_DOUBLE_EQ(l.cfg.explorer.branch_match_radius_m, 3.5);
+  EXPECT_DOUBLE_EQ(l.cfg.explorer.side_memory_radius_m, 0.5);
+  expect_one_error("[explorer]\nbranch_match_radius_m = 0.1\n", "explorer.branch_match_radius_m", 2, "0.2");
+  expect_one_error("[explorer]\nside_memory_radius_m = 6\n", "explorer.side_memory_radius_m", 2, "5");
+  expect_one_error("[explorer]\nbranch_memory = 1\n", "explorer.branch_memory", 2, "expected a boolean");
+}
 }  // namespace
 }  // namespace lrnav::fw

@@ -710,6 +710,108 @@ TEST(Explorer, ProbeOrderAlternatesBetweenEnds) {
   EXPECT_NEAR(h.odom.theta_rad, 0.0, 4.0 * kDeg);
 }
 
+// Branch memory at ends: three end stops at one place (each 0.4-0.6 m on from the last, every
+// side open). The alternation (right first here) would turn right at the third stop, into the
+// exit already taken at the first; the memory probes the never-taken left side first.
+struct EndTurns {
+  std::vector<float> first_w;  // sign of the first probe's rotation at each stop (> 0: left)
+  ExplorerStats stats;
+};
+EndTurns three_stops_at_one_place(bool memory) {
+  ExplorerConfig c;
+  c.probe_left_first = false;
+  c.branch_memory = memory;
+  Harness h(c);
+  h.script = [](Harness& hh) {
+    const State s = hh.ex.state();
+    hh.p = Harness::corridor(s == State::startup ? 10.0f : 1.4f);
+    if (s == State::probe_first || s == State::probe_second) {
+      hh.p.heading_valid = false;
+      hh.p.entropy = 5.0f;  // every side open
+    } else if (s == State::stop_at_end || s == State::turn || s == State::turn_around) {
+      hh.p.heading_valid = false;
+      hh.p.entropy = 3.0f;  // the end wall
+    }
+  };
+  EndTurns r;
+  EXPECT_TRUE(h.run_until(State::follow, 2.0));
+  for (int stop = 0; stop < 3; ++stop) {
+    EXPECT_TRUE(h.run_until(State::probe_first, 15.0)) << "stop " << stop;
+    h.run(0.3);
+    r.first_w.push_back(h.cmd.w_radps);
+    EXPECT_TRUE(h.run_until(State::follow, 10.0)) << "stop " << stop;
+  }
+  r.stats = h.ex.stats();
+  return r;
+}
+
+TEST(Explorer, BranchMemoryProbesTheExitNotTakenFirstAtAKnownEnd) {
+  const EndTurns mem = three_stops_at_one_place(true);
+  ASSERT_EQ(mem.first_w.size(), 3u);
+  EXPECT_LT(mem.first_w[0], 0.0f) << "first stop: right (the alternation)";
+  EXPECT_GT(mem.first_w[1], 0.0f) << "second stop: left (the alternation; no memory of these exits)";
+  EXPECT_GT(mem.first_w[2], 0.0f) << "third stop: left, not the right exit taken at the first";
+  EXPECT_EQ(mem.stats.branch_revisits, 2u);
+  EXPECT_EQ(mem.stats.branch_reordered, 1u);
+  EXPECT_EQ(mem.stats.turns, 3u);
+
+  const EndTurns alt = three_stops_at_one_place(false);
+  ASSERT_EQ(alt.first_w.size(), 3u);
+  EXPECT_LT(alt.first_w[2], 0.0f) << "without the memory: the alternation, right";
+  EXPECT_EQ(alt.stats.branch_revisits, 0u);
+  EXPECT_EQ(alt.stats.branch_reordered, 0u);
+}
+
+// The end stop's probes are recorded at its place (walls, openings, the exit taken), and
+// stops within the radius are that place; at stop 2 the remembered wall is a candidate again
+// and is probed last (here the alternation agrees; BranchMemory.AKnownWallComesLast... has
+// the order on its own).
+TEST(Explorer, BranchMemoryRecordsTheProbesAndExitsOfAnEnd) {
+  ExplorerConfig c;
+  c.probe_left_first = false;  // alternation: right, left, right
+  Harness h(c);
+  int stop = 0;
+  h.script = [&stop](Harness& hh) {
+    const State s = hh.ex.state();
+    hh.p = Harness::corridor(s == State::startup ? 10.0f : 1.4f);
+    if (s == State::probe_first || s == State::probe_second) {
+      hh.p.heading_valid = false;
+      // Stop 0 faces +x: right (-y) a wall, left (+y) open. Then the robot faces +y; at
+      // stop 1 left is -x and right +x; the memory knows -y is a wall (not a candidate).
+      const double th = hh.odom.theta_rad;
+      hh.p.entropy = std::fabs(wrap_pi(th + kPi / 2)) < 30.0 * kDeg ? 3.0f : 5.0f;
+    } else if (s == State::stop_at_end || s == State::turn || s == State::turn_around) {
+      hh.p.heading_valid = false;
+      hh.p.entropy = 3.0f;
+    }
+  };
+  ASSERT_TRUE(h.run_until(State::follow, 2.0));
+  ASSERT_TRUE(h.run_until(State::probe_first, 15.0));
+  h.run(0.3);
+  EXPECT_LT(h.cmd.w_radps, 0.0f) << "stop 0: right first";
+  ASSERT_TRUE(h.run_until(State::follow, 15.0));
+  EXPECT_TRUE(h.saw(State::probe_second, State::follow, Reason::second_side_open));
+  EXPECT_NEAR(h.odom.theta_rad, kPi / 2, 5.0 * kDeg);
+  const lrnav::explore::BranchMemory& m = h.ex.branch_memory();
+  ASSERT_EQ(m.size(), 1);
+  EXPECT_NE(m.place(0).closed & (1u << 3), 0u) << "-y is a wall";
+  EXPECT_NE(m.place(0).open & (1u << 1), 0u) << "+y is open";
+  EXPECT_EQ(m.place(0).taken[1], 1u);
+  ++stop;
+  ASSERT_TRUE(h.run_until(State::probe_first, 15.0));
+  h.run(0.3);
+  EXPECT_GT(h.cmd.w_radps, 0.0f) << "stop 1 (facing +y): left first, the alternation (no wall among -x/+x)";
+  ASSERT_TRUE(h.run_until(State::follow, 15.0));
+  EXPECT_NEAR(std::fabs(h.odom.theta_rad), kPi, 5.0 * kDeg);  // took -x
+  // Stop 2 faces -x: left is -y (the wall), right +y (taken once): +y first, and it is open.
+  ASSERT_TRUE(h.run_until(State::probe_first, 15.0));
+  h.run(0.3);
+  EXPECT_LT(h.cmd.w_radps, 0.0f) << "stop 2 (facing -x): right (+y) first, the wall (-y) last";
+  ASSERT_TRUE(h.run_until(State::follow, 15.0));
+  EXPECT_TRUE(h.saw(State::probe_first, State::follow, Reason::first_side_open));
+  EXPECT_EQ(m.size(), 1) << "every stop was at the one place";
+}
+
 TEST(Explorer, OpenSideNeedsMoreEntropyThanTheWall) {
   Harness h;
   to_end(h);
