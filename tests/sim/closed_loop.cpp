@@ -65,18 +65,20 @@ auto case_name = [](const ::testing::TestParamInfo<Case>& i) {
 };
 #define LRNAV_WORLD_SEEDS(w) Case{w, 1}, Case{w, 2}, Case{w, 3}
 #ifdef LRNAV_CLOSED_LOOP_PASSING
-// The worlds and seeds that meet all three targets (docs/simulation.md, 2026-12-13 22:30 UTC):
-// registered enabled on native builds without sanitizers (tests/sim/CMakeLists.txt).
-INSTANTIATE_TEST_SUITE_P(Passing, ClosedLoop, ::testing::Values(LRNAV_WORLD_SEEDS("small_t.toml")), case_name);
+// The worlds and seeds that meet all three targets (docs/simulation.md; small_t since
+// 2026-12-13 22:30 UTC, grid since the branch memory, 2026-12-14 01:00 UTC): registered
+// enabled on native builds without sanitizers (tests/sim/CMakeLists.txt).
+INSTANTIATE_TEST_SUITE_P(Passing, ClosedLoop,
+                         ::testing::Values(LRNAV_WORLD_SEEDS("small_t.toml"), LRNAV_WORLD_SEEDS("grid.toml")),
+                         case_name);
 #else
-// The rest: minimum clearance (0.06-0.14 m, rotations in place near junction corners) or
-// coverage (55-78 %) still missed on at least one seed; registered disabled unless
+// The rest: minimum clearance (0.11-0.15 m, rotations in place near junction corners) or
+// coverage (55-79 %) still missed on at least one seed; registered disabled unless
 // LRNAV_SIM_CLOSED_LOOP=ON.
 INSTANTIATE_TEST_SUITE_P(Worlds, ClosedLoop,
                          ::testing::Values(LRNAV_WORLD_SEEDS(""), LRNAV_WORLD_SEEDS("narrow_loop.toml"),
                                            LRNAV_WORLD_SEEDS("wide_plus.toml"), LRNAV_WORLD_SEEDS("facing_wall.toml"),
-                                           LRNAV_WORLD_SEEDS("comb.toml"),
-                                           LRNAV_WORLD_SEEDS("grid.toml")),
+                                           LRNAV_WORLD_SEEDS("comb.toml")),
                          case_name);
 #endif
 #undef LRNAV_WORLD_SEEDS
