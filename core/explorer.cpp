@@ -132,6 +132,14 @@ Status validate(const ExplorerConfig& c, const char** why) {
   else if (!in(c.heading_agree_deg, 0.5f, 45.0f)) w = "heading_agree_deg must be 0.5..45";
   else if (!in(c.heading_trust_s, 0.0f, 30.0f)) w = "heading_trust_s must be 0..30";
   else if (c.heading_resync_frames < 1 || c.heading_resync_frames > 10000) w = "heading_resync_frames must be 1..10000";
+  else if (!in(c.pull_reject_deg, 0.0f, 45.0f)) w = "pull_reject_deg must be 0..45";
+  else if (!in(c.pull_anchor_gain, 0.0f, 1.0f)) w = "pull_anchor_gain must be 0..1";
+  else if (c.pull_confirm_frames < 1 || c.pull_confirm_frames > 1000) w = "pull_confirm_frames must be 1..1000";
+  else if (!in(c.pull_hold_m, 0.1f, 100.0f)) w = "pull_hold_m must be 0.1..100";
+  else if (!in(c.pull_hold_s, 0.1f, 600.0f)) w = "pull_hold_s must be 0.1..600";
+  else if (!in(c.pull_max_deg, 1.0f, 90.0f)) w = "pull_max_deg must be 1..90";
+  else if (!in(c.pull_anchor_max_deg, 0.5f, c.pull_max_deg)) w = "pull_anchor_max_deg must be 0.5..pull_max_deg";
+  else if (!in(c.align_back_off_m, 0.0f, 2.0f)) w = "align_back_off_m must be 0..2";
   else if (!in(c.turn_tolerance_deg, 0.1f, 30.0f)) w = "turn_tolerance_deg must be 0.1..30";
   else if (!in(c.turn_gain, 0.1f, 20.0f)) w = "turn_gain must be 0.1..20";
   else if (!in(c.min_turn_dps, 0.0f, c.max_turn_dps)) w = "min_turn_dps must be 0..max_turn_dps";
@@ -195,6 +203,10 @@ void Explorer::reset(int64_t t_us) {
   est_x_ = est_y_ = theta_off_ = 0.0;
   have_axis_ = false;
   agree_frames_ = disagree_frames_ = 0;
+  pull_anchored_ = pulled_ = false;
+  pull_n_ = 0;
+  pull_m_ = 0.0;
+  align_back_ = align_back_done_ = false;
   have_theta_ = false;
   travelled_ = 0.0;
   path_m_ = 0.0;
@@ -289,6 +301,11 @@ void Explorer::enter(State s, Reason r, int64_t t_us) {
     }
     close_frames_ = 0;
     mid_probe_ = false;
+    // The perception restarts (and turns carry odometric scale errors): so does the anchor.
+    pull_anchored_ = pulled_ = false;
+    pull_n_ = 0;
+    pull_m_ = 0.0;
+    align_back_ = align_back_done_ = false;
   }
   if (s == State::recover) {
     ++stats_.recoveries;
@@ -465,12 +482,20 @@ Command Explorer::follow(const Input& in) {
       // A lasting disagreement: the odometric frame is wrong, not the perception. Re-sync.
       theta_off_ = wrap_pi(theta_off_ + static_cast<double>((odo_heading_deg() - p.heading_deg) * kDeg));
       disagree_frames_ = 0;
+      pull_anchored_ = pulled_ = false;  // ... and the pull anchor restarts from it
+      pull_n_ = 0;
     } else {
       heading_deg = odo_heading_deg();  // an outlier (or garbage): hold the odometric heading
       ++stats_.heading_outliers;
     }
   } else {
     disagree_frames_ = 0;
+  }
+  // A pulled frame (update_pull): the anchor's heading from odometry, whatever the snapped
+  // frame says (it carries the turns' scale errors, several degrees after a side probe).
+  if (pulled_) {
+    heading_deg = anchor_heading_deg();
+    ++stats_.pulled_frames;
   }
   // The heading pulled sideways: an opening lies ahead. Probe when the robot is beside it.
   if (cfg_.side_probe_interval_m > 0.0f && cfg_.side_cue_frames > 0 && disagree_frames_ == cfg_.side_cue_frames &&
@@ -485,6 +510,25 @@ Command Explorer::follow(const Input& in) {
   if (settling) frac = std::fmin(frac, 0.5f);
   const float align = 1.0f - std::fabs(err_deg) / cfg_.align_heading_deg;
   c.v_mps = cfg_.max_speed_mps * frac * clampf(align, 0.0f, 1.0f);
+  // The align turn in place needs room for the footprint's corners: without it, reverse
+  // straight (once per align episode, up to align_back_off_m) before turning.
+  if (align > 0.0f) {
+    align_back_ = align_back_done_ = false;
+  } else if (cfg_.align_back_off_m > 0.0f && !align_back_done_) {
+    if (!align_back_ && !in.room_to_rotate) {
+      align_back_ = true;
+      align_x_ = in.odom.x_m;
+      align_y_ = in.odom.y_m;
+      ++stats_.align_back_offs;
+    }
+    if (align_back_) {
+      const double dx = in.odom.x_m - align_x_, dy = in.odom.y_m - align_y_;
+      if (!in.room_to_rotate && std::sqrt(dx * dx + dy * dy) < static_cast<double>(cfg_.align_back_off_m))
+        return {-cfg_.back_off_speed_mps, 0.0f};
+      align_back_ = false;
+      align_back_done_ = true;
+    }
+  }
   return c;
 }
 
@@ -740,7 +784,23 @@ void Explorer::update_pose(const Input& in) {
   const bool perc_heading = along && p.valid && p.heading_valid && std::fabs(p.heading_deg) < 25.0f;
   Input lin = in;
   if (!along) lin.percept.lateral_valid = false;
-  update_lateral(lin, ds, perc_heading ? p.heading_deg : odo_heading_deg());
+  const bool same_corr = last_reason_ == Reason::go_straight || last_reason_ == Reason::way_ahead_open;
+  if (state_ == State::follow)
+    update_pull(in, ds, elapsed_s(in.t_us) >= (same_corr ? 0.3f : 1.0f) * cfg_.follow_settle_s);
+  else if (state_ == State::approach)
+    update_pull(in, ds, true);
+  // The prediction moves with the heading follow steers on: a pulled or rejected perceived
+  // heading would move the predicted offset towards the opening's side, and the centring
+  // term would then steer the robot into the other wall.
+  float pred_deg = odo_heading_deg();
+  if (perc_heading) {
+    const float e0 = elapsed_s(in.t_us);
+    const bool fresh0 = !(same_corr && cfg_.straight_keeps_frame) && e0 < cfg_.follow_settle_s + cfg_.heading_trust_s;
+    const bool rejected = cfg_.fuse_odometry && have_axis_ && !fresh0 &&
+                          !(std::fabs(p.heading_deg - odo_heading_deg()) < cfg_.heading_agree_deg);
+    pred_deg = pulled_ ? anchor_heading_deg() : (rejected ? odo_heading_deg() : p.heading_deg);
+  }
+  update_lateral(lin, ds, pred_deg);
   if (state_ == State::follow) {
     travelled_ += std::fabs(ds);
     path_m_ += std::fabs(ds);
@@ -750,7 +810,7 @@ void Explorer::update_pose(const Input& in) {
     const float e = elapsed_s(in.t_us);
     const bool same_corridor = last_reason_ == Reason::go_straight || last_reason_ == Reason::way_ahead_open;
     const bool fresh_corridor = !(same_corridor && cfg_.straight_keeps_frame) && e < cfg_.follow_settle_s + cfg_.heading_trust_s;
-    if (p.valid && p.heading_valid && std::fabs(p.heading_deg) < 10.0f && e >= cfg_.follow_settle_s &&
+    if (!pulled_ && p.valid && p.heading_valid && std::fabs(p.heading_deg) < 10.0f && e >= cfg_.follow_settle_s &&
         (!have_axis_ || fresh_corridor || std::fabs(p.heading_deg - odo_heading_deg()) < cfg_.heading_agree_deg)) {
       const double axis = th + static_cast<double>(p.heading_deg * kDeg);
       const double nearest = std::round(axis / (kPi / 2.0)) * (kPi / 2.0);
@@ -760,6 +820,70 @@ void Explorer::update_pose(const Input& in) {
     }
   }
 }
+
+// The corridor axis this frame implies, theta_ + heading (raw odometric frame: the snapped
+// frame's corrections do not move it), against a local anchor: the mean of the first
+// pull_confirm_frames settled frames, then pulled along by pull_anchor_gain per agreeing frame.
+void Explorer::update_pull(const Input& in, double ds, bool settled) {
+  const Percept& p = in.percept;
+  const bool was_pulled = pulled_;
+  pulled_ = false;
+  if (cfg_.pull_reject_deg <= 0.0f || !settled) {
+    pull_anchored_ = false;
+    pull_n_ = 0;
+    return;
+  }
+  if (!(p.valid && p.heading_valid && std::isfinite(p.heading_deg))) return;
+  // Beyond pull_max_deg the measures saturate at the frame's edge and stop following the
+  // robot's rotation: no verdict, the last one holds (a pull that grew this far stays one).
+  if (std::fabs(p.heading_deg) > cfg_.pull_max_deg) {
+    if (was_pulled && pull_anchored_) {
+      pull_m_ += std::fabs(ds);
+      pulled_ = pull_m_ <= static_cast<double>(cfg_.pull_hold_m) && elapsed_pull_ok(in.t_us);
+      if (!pulled_) {
+        ++stats_.pull_resyncs;
+        pull_anchored_ = false;
+        pull_n_ = 0;
+      }
+    }
+    return;
+  }
+  const double implied = theta_ + static_cast<double>(p.heading_deg * kDeg);
+  if (!pull_anchored_) {
+    if (std::fabs(p.heading_deg) > cfg_.pull_anchor_max_deg) return;  // only views along the corridor
+
+    pull_axis_ = pull_n_ == 0 ? implied : pull_axis_ + wrap_pi(implied - pull_axis_) / static_cast<double>(pull_n_ + 1);
+    if (++pull_n_ >= cfg_.pull_confirm_frames) pull_anchored_ = true;
+    pull_m_ = 0.0;
+    return;
+  }
+  const double dev = wrap_pi(implied - pull_axis_);
+  if (std::fabs(dev) <= static_cast<double>(cfg_.pull_reject_deg * kDeg)) {
+    pull_axis_ = wrap_pi(pull_axis_ + static_cast<double>(cfg_.pull_anchor_gain) * dev);
+    pull_m_ = 0.0;
+    return;
+  }
+  if (!was_pulled) pull_t0_us_ = in.t_us;
+  pull_m_ += std::fabs(ds);
+  if (pull_m_ > static_cast<double>(cfg_.pull_hold_m) || !elapsed_pull_ok(in.t_us)) {
+    // A pull this long is no opening passing by: the anchor was the wrong one. Restart it.
+    ++stats_.pull_resyncs;
+    pull_anchored_ = false;
+    pull_n_ = 0;
+    return;
+  }
+  pulled_ = true;
+}
+
+bool Explorer::elapsed_pull_ok(int64_t t_us) const {
+  return static_cast<double>(t_us - pull_t0_us_) * 1e-6 <= static_cast<double>(cfg_.pull_hold_s);
+}
+
+float Explorer::anchor_heading_deg() const {
+  return static_cast<float>(wrap_pi(pull_axis_ - theta_) / static_cast<double>(kDeg));  // > 0: right of the axis
+}
+
+float Explorer::steer_heading_deg(const Percept& p) const { return pulled_ ? anchor_heading_deg() : p.heading_deg; }
 
 int Explorer::find_place(double x, double y, double radius, bool with_open) const {
   int best = -1;
@@ -1083,7 +1207,8 @@ Command Explorer::step(const Input& in) {
         enter(State::stop_at_end, Reason::turn_timeout, t);
       } else {
         c.v_mps = cfg_.approach_speed_mps;
-        if (p.valid && p.heading_valid) c.w_radps = cfg_.heading_gain * p.heading_deg * kDeg;
+        if (p.valid && p.heading_valid) c.w_radps = cfg_.heading_gain * steer_heading_deg(p) * kDeg;
+        if (pulled_) ++stats_.pulled_frames;
       }
       break;
     }

@@ -232,6 +232,27 @@ struct ExplorerConfig {
   // pulled by the opening beside); false: the perception leads for heading_trust_s as after
   // any turn (the better choice with an unbiased heading, e.g. ground-truth perception).
   bool straight_keeps_frame = true;
+  // Pull rejection (docs/algorithms/explorer.md, "Pulled heading"): corridors are straight, so
+  // the corridor axis a frame implies (odometric yaw + perceived heading) stays put while the
+  // robot follows. A local anchor of it (pull_anchor_gain per frame from agreeing frames, after
+  // the settle time and pull_confirm_frames frames) flags a frame whose implied axis is more
+  // than pull_reject_deg off as pulled (an opening beside or ahead drags the measures towards
+  // it); while pulled, follow and approach steer on (and the lateral filter predicts with) the
+  // anchor's heading from odometry, and the snapped frame ignores the frame. A pull lasting
+  // pull_hold_m of travel restarts the anchor from the perception. 0 = off.
+  float pull_reject_deg = 3.0f;
+  float pull_anchor_gain = 0.03f;
+  int pull_confirm_frames = 10;
+  float pull_hold_m = 4.0f;
+  float pull_hold_s = 5.0f;           // ... or of this long (turning in place travels nothing)
+  float pull_max_deg = 20.0f;         // no verdict beyond this |heading| (the measures saturate)
+  float pull_anchor_max_deg = 10.0f;  // the anchor starts only from frames within this
+  // Follow's align turn in place (|heading error| > align_heading_deg) without room to rotate
+  // (Input::room_to_rotate false): reverse straight up to this far first (back_off_speed_mps;
+  // the safety layer checks the rear), then turn. 0 = off (turn at once): off by default, since
+  // 0.3 m cost clearance elsewhere in the closed loop (seed 1, with pull rejection: minimum
+  // clearance below 0.15 m on 3 of the 7 free worlds instead of 1; docs/algorithms/explorer.md).
+  float align_back_off_m = 0.0f;
   // Turns.
   float turn_tolerance_deg = 3.0f;
   float turn_gain = 3.0f;             // w per rad of remaining angle
@@ -299,6 +320,9 @@ struct ExplorerStats {
   uint32_t false_ends = 0;           // short distances not taken as an end: the way ahead is open
   uint32_t probes_deferred = 0;      // side-probe points passed on: no room to turn in place
   uint32_t room_back_offs = 0;       // end stops that reversed for room to turn (make_room)
+  uint32_t pulled_frames = 0;        // follow/approach frames steered on the pull anchor
+  uint32_t pull_resyncs = 0;         // pulls that outlasted pull_hold_m (anchor restarted)
+  uint32_t align_back_offs = 0;      // align turns that reversed first for room
   uint32_t state_entries[kStateCount] = {};
 };
 
@@ -363,6 +387,25 @@ class Explorer {
   bool side_probe_point(const Input& in);
   [[nodiscard]] bool room_for_side_probe(const Input& in);
   bool make_room(const Input& in, Command& c);
+  // Pull rejection (ExplorerConfig::pull_*): the anchor of the implied corridor axis.
+  void update_pull(const Input& in, double ds, bool settled);
+  [[nodiscard]] float steer_heading_deg(const Percept& p) const;  // the anchor's when pulled
+  bool pull_anchored_ = false;
+  int pull_n_ = 0;             // frames in the anchor so far
+  double pull_axis_ = 0.0;     // implied corridor axis (CCW rad, pose_theta()'s frame)
+  bool pulled_ = false;        // this frame's perceived heading is pulled
+  double pull_m_ = 0.0;        // travelled while pulled
+  int64_t pull_t0_us_ = 0;     // when the current pull began
+  [[nodiscard]] bool elapsed_pull_ok(int64_t t_us) const;  // the pull is younger than pull_hold_s
+  bool align_back_ = false;    // follow: reversing for room before the align turn
+  bool align_back_done_ = false;
+  double align_x_ = 0.0, align_y_ = 0.0;
+ public:
+  // The pull anchor (for logs and tests): established, this frame pulled, its heading.
+  [[nodiscard]] bool pull_anchored() const { return pull_anchored_; }
+  [[nodiscard]] bool heading_pulled() const { return pulled_; }
+  [[nodiscard]] float anchor_heading_deg() const;
+ private:
   bool room_active_ = false;   // make_room: reversing for room to turn
   bool room_done_ = false;     // ... done at this stop
   double room_x_ = 0.0, room_y_ = 0.0;

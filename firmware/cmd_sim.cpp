@@ -9,7 +9,7 @@
 //   heading_valid,distance_valid,clearance_m,coverage,cmd_v_mps,cmd_w_dps,faults,reason,
 //   obstacle_clearance_m,min_obstacle_clearance_m,obstacle_collision,safety_action,
 //   safety_reason,safety_free_m,protective_stops,safety_interventions,path_blocked,
-//   vision_kl_bits,vision_obstacle
+//   vision_kl_bits,vision_obstacle,odo_heading_deg
 // x_m, z_m, yaw_deg are the TRUE pose in world coordinates (docs/worlds.md: +x right of the
 // start heading, +z the start heading, yaw positive turning right); v_mps, w_dps the true
 // velocities (w positive turning right, like yaw); heading_deg, distance_m what perception
@@ -20,7 +20,10 @@
 // while touching one; safety_action (pass, slow, stop, hold), safety_reason and
 // safety_free_m the protective layer's verdict on this tick's command, protective_stops and
 // safety_interventions its counters so far, path_blocked 1 while a stop has lasted
-// safety.blocked_after_s; vision_kl_bits and vision_obstacle the vision cue on the latest frame.
+// safety.blocked_after_s; vision_kl_bits and vision_obstacle the vision cue on the latest frame;
+// odo_heading_deg the explorer's odometric heading against the nearest axis of its snapped
+// frame (degrees, positive turned right, like heading_deg): what it steers on when it rejects
+// the perceived heading.
 // --frames DIR records every frame the controller received as DIR/frame_NNNNNN.pgm with
 // DIR/truth.csv (frame,t_s,x_m,z_m,yaw_deg: the true camera pose), a replayable folder.
 // Progress goes to stderr once per simulated minute; the summary to stdout at the end (one
@@ -102,10 +105,12 @@ void write_log_row(std::FILE* f, const SimSession& s) {
     std::fprintf(f, "%.4f,%.4f", s.base().obstacle_clearance_m(), s.base().min_obstacle_clearance_m());
   else
     std::fputc(',', f);
-  std::fprintf(f, ",%d,%s,%s,%.3f,%u,%u,%d,%.3f,%d\n", s.base().in_obstacle_contact() ? 1 : 0,
+  const double th = s.controller().explorer().pose_theta();
+  const double axis = std::round(th / (0.5 * kPi)) * (0.5 * kPi);
+  std::fprintf(f, ",%d,%s,%s,%.3f,%u,%u,%d,%.3f,%d,%.3f\n", s.base().in_obstacle_contact() ? 1 : 0,
                safety_action_name(t.safety.action), t.safety.action == SafetyAction::pass ? "" : safety_reason_name(t.safety.reason),
                static_cast<double>(t.safety.free_m), t.protective_stops, t.interventions, t.path_blocked ? 1 : 0,
-               static_cast<double>(t.cue.kl_bits), t.cue.detected ? 1 : 0);
+               static_cast<double>(t.cue.kl_bits), t.cue.detected ? 1 : 0, explore::wrap_pi(axis - th) * 180.0 / kPi);
 }
 
 bool record_frame(const std::string& dir, uint32_t index, const SimSession& s, std::FILE* truth) {
@@ -236,7 +241,8 @@ int cmd_sim(int argc, char** argv) {
     std::fprintf(log_file.f, "t_s,x_m,z_m,yaw_deg,v_mps,w_dps,state,heading_deg,distance_m,collision,"
                              "heading_valid,distance_valid,clearance_m,coverage,cmd_v_mps,cmd_w_dps,faults,reason,"
                              "obstacle_clearance_m,min_obstacle_clearance_m,obstacle_collision,safety_action,safety_reason,"
-                             "safety_free_m,protective_stops,safety_interventions,path_blocked,vision_kl_bits,vision_obstacle\n");
+                             "safety_free_m,protective_stops,safety_interventions,path_blocked,vision_kl_bits,vision_obstacle,"
+                             "odo_heading_deg\n");
   }
   if (a.has("--serve-p3at")) return cmd_sim_serve(a, world, minutes, static_cast<uint64_t>(seed), log_file.f);
   File truth_file;

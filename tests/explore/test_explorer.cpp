@@ -152,7 +152,11 @@ TEST(Explorer, StartupFacingAWallRecovers) {
 // --- follow ----------------------------------------------------------------------------
 
 TEST(Explorer, FollowSteersBackTowardsTheAxisAndTheCentre) {
-  Harness h;
+  // The scripted heading jumps from +10 to -10 deg with no rotation: the pull rejection
+  // (its own tests below) would hold the heading; this one tests the steering's signs.
+  ExplorerConfig c;
+  c.pull_reject_deg = 0.0f;
+  Harness h(c);
   h.to_follow();
   h.p = Harness::corridor(10.0f, 10.0f);  // turned 10 deg right of the axis
   h.run(0.5);
@@ -264,6 +268,164 @@ TEST(Explorer, FollowRejectsHeadingBurstsOdometryContradicts) {
     max_w = std::max(max_w, h.cmd.w_radps);
   }
   EXPECT_GT(max_w, 0.05f);
+}
+
+// --- pull rejection (ExplorerConfig::pull_*) ----------------------------------------
+
+// Follow on the axis until the anchor of the implied corridor axis is established, then ramp
+// the perceived heading to ramp_to_deg over ramp_s while odometry shows no rotation: the
+// measures pulled towards an opening.
+void pulled_ramp(Harness& h, float ramp_to_deg, double ramp_s) {
+  h.to_follow();
+  h.run(1.0);
+  ASSERT_TRUE(h.ex.pull_anchored());
+  const int n = static_cast<int>(ramp_s * 1e6 / static_cast<double>(h.dt));
+  for (int k = 1; k <= n; ++k) {
+    h.p.heading_deg = ramp_to_deg * static_cast<float>(k) / static_cast<float>(n);
+    h.step();
+  }
+  ASSERT_TRUE(h.ex.heading_pulled());
+}
+
+ExplorerConfig no_side_probes() {
+  ExplorerConfig c;
+  c.side_probe_interval_m = 0.0f;
+  return c;
+}
+
+TEST(Explorer, APulledHeadingIsHeldFromOdometry) {
+  ExplorerConfig c = no_side_probes();
+  Harness h(c);
+  pulled_ramp(h, -15.0f, 1.0);
+  EXPECT_GT(h.ex.stats().pulled_frames, 0u);
+  EXPECT_NEAR(h.ex.anchor_heading_deg(), 0.0f, 1.0f) << "the robot did not rotate";
+  EXPECT_NEAR(h.cmd.w_radps, 0.0f, 0.03f) << "a pulled heading must not steer";
+  EXPECT_GT(h.cmd.v_mps, 0.3f) << "and does not slow the robot for an align turn";
+  // The same script without the rule: the robot turns right towards the opening.
+  ExplorerConfig off = c;
+  off.pull_reject_deg = 0.0f;
+  off.fuse_odometry = false;
+  Harness g(off);
+  g.to_follow();
+  g.run(1.0);
+  g.p.heading_deg = -15.0f;
+  g.step();
+  EXPECT_LT(g.cmd.w_radps, -0.1f);
+}
+
+TEST(Explorer, TheAnchorFollowsARotationThePerceptionSees) {
+  // The robot turns (odometry) and the perceived heading moves with it: no pull.
+  ExplorerConfig c = no_side_probes();
+  Harness h(c);
+  h.to_follow();
+  h.run(1.0);
+  ASSERT_TRUE(h.ex.pull_anchored());
+  h.script = [](Harness& s) {
+    // Perceived heading = -(odometric rotation): what an unbiased measure reads.
+    s.p.heading_deg = static_cast<float>(-s.odom.theta_rad / kDeg);
+  };
+  h.odom.theta_rad = 4.0 * kDeg;  // a rotation odometry saw (a bump)
+  h.step();
+  EXPECT_FALSE(h.ex.heading_pulled());
+  EXPECT_LT(h.cmd.w_radps, 0.0f) << "turned left of the axis: steer right on the perception";
+}
+
+TEST(Explorer, APullEndsWhenThePerceptionAgreesAgain) {
+  ExplorerConfig c = no_side_probes();
+  Harness h(c);
+  pulled_ramp(h, -15.0f, 1.0);
+  h.p.heading_deg = 0.5f;
+  h.step();
+  EXPECT_FALSE(h.ex.heading_pulled());
+}
+
+TEST(Explorer, ALastingPullRestartsTheAnchorFromThePerception) {
+  ExplorerConfig c = no_side_probes();
+  c.fuse_odometry = false;  // the odometric frame's own re-sync is tested above
+  Harness h(c);
+  pulled_ramp(h, -15.0f, 1.0);
+  h.run(static_cast<double>(c.pull_hold_s) + 0.2);
+  EXPECT_GT(h.ex.stats().pull_resyncs, 0u);
+  EXPECT_FALSE(h.ex.heading_pulled());
+  EXPECT_LT(h.cmd.w_radps, -0.05f) << "after the hold the perception steers again";
+}
+
+TEST(Explorer, TheAnchorStartsOnlyFromViewsAlongTheCorridor) {
+  ExplorerConfig c = no_side_probes();
+  c.fuse_odometry = false;
+  Harness h(c);
+  h.p.heading_deg = c.pull_anchor_max_deg + 5.0f;
+  h.script = [](Harness& s) { s.odom.theta_rad = 0.0; };  // held: the heading stays what it reads
+  h.to_follow();
+  h.run(1.0);
+  EXPECT_FALSE(h.ex.pull_anchored());
+  h.p.heading_deg = 0.0f;
+  h.run(1.0);
+  EXPECT_TRUE(h.ex.pull_anchored());
+  // Beyond pull_max_deg there is no verdict: a pull that was not one before is not one now.
+  h.p.heading_deg = c.pull_max_deg + 5.0f;
+  h.step();
+  EXPECT_FALSE(h.ex.heading_pulled());
+}
+
+TEST(Explorer, ApproachSteersOnTheAnchorWhenPulled) {
+  ExplorerConfig c = no_side_probes();
+  Harness h(c);
+  pulled_ramp(h, -15.0f, 0.6);
+  h.p.distance_m = 1.4f;
+  ASSERT_TRUE(h.run_until(State::approach, 1.0));
+  h.step();
+  EXPECT_TRUE(h.ex.heading_pulled());
+  EXPECT_NEAR(h.cmd.w_radps, 0.0f, 0.03f);
+}
+
+TEST(Explorer, TheLateralPredictionUsesTheHeldHeading) {
+  ExplorerConfig c = no_side_probes();
+  Harness h(c);
+  h.p.lateral_valid = true;
+  h.p.lateral_m = 0.0f;
+  h.p.width_m = 2.0f;
+  h.to_follow();
+  h.run(1.0);
+  ASSERT_TRUE(h.ex.lateral_known());
+  h.p.lateral_valid = false;  // prediction only from here
+  const double x0 = h.odom.x_m;
+  pulled_ramp(h, -15.0f, 0.3);
+  h.run(2.5);
+  ASSERT_TRUE(h.ex.heading_pulled());
+  ASSERT_GT(h.odom.x_m - x0, 0.8);
+  EXPECT_NEAR(h.ex.lateral_m(), 0.0f, 0.05f) << "a pulled heading must not move the offset";
+}
+
+TEST(Explorer, TheAlignTurnWithoutRoomReversesFirst) {
+  ExplorerConfig c = no_side_probes();
+  c.fuse_odometry = false;
+  c.pull_reject_deg = 0.0f;
+  c.align_back_off_m = 0.3f;  // off by default (docs/algorithms/explorer.md)
+  Harness h(c);
+  h.to_follow();
+  h.p.heading_deg = c.align_heading_deg + 10.0f;  // far off the axis: align in place
+  h.room = false;
+  h.rotates = false;  // the heading stays beyond the align limit
+  const double x0 = h.odom.x_m;  // where the back-off starts
+  h.step();
+  EXPECT_EQ(h.ex.stats().align_back_offs, 1u);
+  h.run(0.8);  // braking from the follow speed (the command's slew limit)
+  EXPECT_LT(h.cmd.v_mps, 0.0f) << "no room to rotate: reverse first";
+  EXPECT_NEAR(h.cmd.w_radps, 0.0f, 1e-6f);
+  h.run(static_cast<double>(c.align_back_off_m / c.back_off_speed_mps) + 1.5);
+  EXPECT_NEAR(h.odom.x_m - x0, -c.align_back_off_m, 0.05);
+  EXPECT_GT(h.cmd.w_radps, 0.1f) << "then the align turn";
+  EXPECT_NEAR(h.cmd.v_mps, 0.0f, 1e-3f);
+  EXPECT_EQ(h.ex.stats().align_back_offs, 1u) << "once per align episode";
+  // With room the turn starts at once.
+  Harness g(c);
+  g.to_follow();
+  g.p.heading_deg = c.align_heading_deg + 10.0f;
+  g.run(0.3);
+  EXPECT_GT(g.cmd.w_radps, 0.1f);
+  EXPECT_GE(g.cmd.v_mps, 0.0f);
+  EXPECT_EQ(g.ex.stats().align_back_offs, 0u);
 }
 
 TEST(Explorer, FollowStopsAtTheEndAfterConfirmation) {
@@ -1098,6 +1260,14 @@ TEST(Explorer, ValidateNamesTheBadField) {
   c.open_ahead_drop_bits = -0.1f;
   EXPECT_FALSE(validate(c, &why).ok());
   EXPECT_STREQ(why, "open_ahead_drop_bits must be 0..8");
+  c = {};
+  c.pull_anchor_max_deg = 30.0f;  // beyond pull_max_deg
+  EXPECT_FALSE(validate(c, &why).ok());
+  EXPECT_STREQ(why, "pull_anchor_max_deg must be 0.5..pull_max_deg");
+  c = {};
+  c.align_back_off_m = -0.1f;
+  EXPECT_FALSE(validate(c, &why).ok());
+  EXPECT_STREQ(why, "align_back_off_m must be 0..2");
   c = {};
   c.scan_step_deg = NAN;
   EXPECT_FALSE(validate(c, &why).ok());
