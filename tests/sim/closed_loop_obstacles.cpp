@@ -134,9 +134,9 @@ INSTANTIATE_TEST_SUITE_P(Worlds, FalseStops,
                          name_of);
 // Not met yet (docs/safety.md): since the explorer's pull rejection (branch heading, 2026-12-14
 // 00:50 UTC; the built-in world, narrow_loop and grid pass since) facing_wall and small_t each
-// have 1 stop in these short runs, on rotations near a wall after a turn (the turn ends up to
-// 15-17 deg off the axis: the snapped odometric frame it aims at carries the turns' odometric
-// errors). Run them with --gtest_also_run_disabled_tests.
+// have 1 stop in these short runs: facing_wall t = 158.6 s following 44 deg off the axis (the
+// snapped frame re-synced on the first wrong frames after a side probe), small_t t = 49.9 s in
+// an approach 20 deg off the axis. Run them with --gtest_also_run_disabled_tests.
 INSTANTIATE_TEST_SUITE_P(DISABLED_Worlds, FalseStops,
                          ::testing::Values(Case{"facing_wall.toml", 4.0}, Case{"small_t.toml", 3.0}),
                          name_of);

@@ -85,10 +85,11 @@ string(JSON moc GET "${out}" min_obstacle_clearance_m)
 check("min_obstacle_clearance_m ${moc}" moc GREATER 0)
 file(STRINGS ${OUT}/obs.csv olines)
 list(GET olines 0 oheader)
-string(FIND "${oheader}" ",faults,reason,obstacle_clearance_m,min_obstacle_clearance_m,obstacle_collision,safety_action,safety_reason,safety_free_m,protective_stops,safety_interventions,path_blocked,vision_kl_bits,vision_obstacle" at)
+string(FIND "${oheader}" ",faults,reason,obstacle_clearance_m,min_obstacle_clearance_m,obstacle_collision,safety_action,safety_reason,safety_free_m,protective_stops,safety_interventions,path_blocked,vision_kl_bits,vision_obstacle,odo_heading_deg" at)
 check("obstacle log header '${oheader}'" at GREATER 0)
 list(GET olines 100 orow)
-string(REGEX MATCH ",(pass|slow|stop|hold),[a-z ]*,[0-9.]+,[0-9]+,[0-9]+,[01],[0-9.]+,[01]$" otail "${orow}")
+# ... then the explorer's odometric heading (odo_heading_deg, signed degrees).
+string(REGEX MATCH ",(pass|slow|stop|hold),[a-z ]*,[0-9.]+,[0-9]+,[0-9]+,[01],[0-9.]+,[01],-?[0-9.]+$" otail "${orow}")
 string(LENGTH "${otail}" otail_len)
 check("obstacle log row '${orow}' ends in the layer's columns" otail_len GREATER 0)
 
