@@ -792,8 +792,8 @@ void Explorer::update_pose(const Input& in) {
   // The prediction moves with the heading follow steers on: a pulled or rejected perceived
   // heading would move the predicted offset towards the opening's side, and the centring
   // term would then steer the robot into the other wall.
-  float pred_deg = odo_heading_deg();
-  if (perc_heading) {
+  float pred_deg = perc_heading ? p.heading_deg : odo_heading_deg();
+  if (perc_heading && cfg_.lateral_on_steered) {
     const float e0 = elapsed_s(in.t_us);
     const bool fresh0 = !(same_corr && cfg_.straight_keeps_frame) && e0 < cfg_.follow_settle_s + cfg_.heading_trust_s;
     const bool rejected = cfg_.fuse_odometry && have_axis_ && !fresh0 &&

@@ -239,8 +239,12 @@ struct ExplorerConfig {
   // than pull_reject_deg off as pulled (an opening beside or ahead drags the measures towards
   // it); while pulled, follow and approach steer on (and the lateral filter predicts with) the
   // anchor's heading from odometry, and the snapped frame ignores the frame. A pull lasting
-  // pull_hold_m of travel restarts the anchor from the perception. 0 = off.
-  float pull_reject_deg = 3.0f;
+  // pull_hold_m of travel restarts the anchor from the perception. 0 = off: off by default
+  // (with 3 deg and lateral_on_steered, seed 1 over the 7 free worlds: protective stops 57 -> 29,
+  // mean coverage 77.5 -> 89.6 %, clearance >= 0.15 m on 6 worlds instead of 3; but the built-in
+  // world's seed 2 misses the closed-loop gate by a hair, 0.1493 m and 79.7 %;
+  // docs/algorithms/explorer.md). 3 is the tuned value.
+  float pull_reject_deg = 0.0f;
   float pull_anchor_gain = 0.03f;
   int pull_confirm_frames = 10;
   float pull_hold_m = 4.0f;
@@ -253,6 +257,11 @@ struct ExplorerConfig {
   // 0.3 m cost clearance elsewhere in the closed loop (seed 1, with pull rejection: minimum
   // clearance below 0.15 m on 3 of the 7 free worlds instead of 1; docs/algorithms/explorer.md).
   float align_back_off_m = 0.0f;
+  // The lateral filter predicts the offset with the heading follow steers on (the pull anchor's
+  // when pulled, odometry's when fuse_odometry rejects the perception) instead of the perceived
+  // one. Off by default like the pull rejection it belongs to (alone it cost the built-in world's
+  // seed 3 coverage: 49.5 %).
+  bool lateral_on_steered = false;
   // Turns.
   float turn_tolerance_deg = 3.0f;
   float turn_gain = 3.0f;             // w per rad of remaining angle

@@ -287,9 +287,12 @@ void pulled_ramp(Harness& h, float ramp_to_deg, double ramp_s) {
   ASSERT_TRUE(h.ex.heading_pulled());
 }
 
+// The pull rejection on (off by default) with its tuned value, without side probes.
 ExplorerConfig no_side_probes() {
   ExplorerConfig c;
   c.side_probe_interval_m = 0.0f;
+  c.pull_reject_deg = 3.0f;
+  c.lateral_on_steered = true;
   return c;
 }
 
