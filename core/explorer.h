@@ -249,12 +249,11 @@ struct ExplorerConfig {
   // than pull_reject_deg off as pulled (an opening beside or ahead drags the measures towards
   // it); while pulled, follow and approach steer on (and the lateral filter predicts with) the
   // anchor's heading from odometry, and the snapped frame ignores the frame. A pull lasting
-  // pull_hold_m of travel restarts the anchor from the perception. 0 = off: off by default
-  // (with 3 deg and lateral_on_steered, seed 1 over the 7 free worlds: protective stops 57 -> 29,
-  // mean coverage 77.5 -> 89.6 %, clearance >= 0.15 m on 6 worlds instead of 3; but the built-in
-  // world's seed 2 misses the closed-loop gate by a hair, 0.1493 m and 79.7 %;
-  // docs/algorithms/explorer.md). 3 is the tuned value.
-  float pull_reject_deg = 0.0f;
+  // pull_hold_m of travel restarts the anchor from the perception. 0 = off. On by default since
+  // it met the approach steering of the branch memory (2026-12-14, 7 free worlds x seeds 1-3:
+  // all three targets on 16 of 21 runs instead of 14, protective stops 55 -> 38;
+  // docs/simulation.md "Defaults of 2026-12-14").
+  float pull_reject_deg = 3.0f;
   float pull_anchor_gain = 0.03f;
   int pull_confirm_frames = 10;
   float pull_hold_m = 4.0f;
@@ -269,9 +268,9 @@ struct ExplorerConfig {
   float align_back_off_m = 0.0f;
   // The lateral filter predicts the offset with the heading follow steers on (the pull anchor's
   // when pulled, odometry's when fuse_odometry rejects the perception) instead of the perceived
-  // one. Off by default like the pull rejection it belongs to (alone it cost the built-in world's
-  // seed 3 coverage: 49.5 %).
-  bool lateral_on_steered = false;
+  // one. On with the pull rejection it belongs to (alone, without it, it cost the built-in
+  // world's seed 3 coverage: 49.5 %).
+  bool lateral_on_steered = true;
   // Turns.
   float turn_tolerance_deg = 3.0f;
   float turn_gain = 3.0f;             // w per rad of remaining angle
