@@ -135,7 +135,11 @@ TtcParams EndWallTtc<W, H>::window(float d, float vp_col32, const EndWallParams&
   // Window about the vanishing point, in this frame's pixel coordinates.
   constexpr float kDegToRad = 0.017453292519943295f;
   const float unit = static_cast<float>(W) / 32.0f;  // frame pixels per 32-pixel unit
-  const float f32 = 16.0f / std::tan(0.5f * p.hfov_deg * kDegToRad);
+  if (!(p.hfov_deg == f32_hfov_deg_)) {
+    f32_ = 16.0f / std::tan(0.5f * p.hfov_deg * kDegToRad);
+    f32_hfov_deg_ = p.hfov_deg;
+  }
+  const float f32 = f32_;
   const float k = p.window_scale * f32 / d;
   const float half = std::fmax(p.min_half_px, k * 0.5f * p.corridor_width_m) * unit;
   const float up = std::fmax(p.min_half_px, k * p.ceiling_above_camera_m) * unit;

@@ -134,6 +134,10 @@ class EndWallTtc {
 
   mutable float last_baseline_s_ = 0.0f;
   mutable TtcParams last_ttc_{};
+  // The focal length in 32-pixel units, 16 / tan(hfov / 2), for the field of view it was last
+  // computed for (a tanf is ~600 instructions; the field of view does not change per frame).
+  mutable float f32_hfov_deg_ = 0.0f;
+  mutable float f32_ = 0.0f;
 };
 
 }  // namespace lrnav

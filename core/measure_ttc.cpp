@@ -47,12 +47,13 @@ void integer_sums(const Frame<W, H>& a, const Frame<W, H>& b, int64_t& sum_gg, i
   }
 }
 
-// Cubes (i, j), i in [i0, i1), j in [j0, j1), of a (floats or bytes) against b, G about the
+// Cubes (i, j), i in [i0, i1), j in [j0, j1), of a against b (grey levels as floats), G about the
 // FOE (fx, fy) in pixel coordinates. Returns sums of G^2 and G Et (true units, not scaled).
-// Per row the sums s = a + b and differences e = b - a are formed once, over the whole row (a
-// loop of W that GCC vectorises; the lower row of one band of cubes is the upper row of the
-// next), and the cubes of a band are taken four at a time in SSE2 / NEON-sized vectors (GCC
-// vector extensions, lanes past i1 masked), so a cube costs about two instructions.
+// Per row the sums s = a + b and differences e = b - a are formed once, over the columns the
+// cubes read (whole groups of four from i0 rounded down to one past i1 rounded up; the lower
+// row of one band of cubes is the upper row of the next), and the cubes of a band are taken
+// four at a time in SSE2 / NEON-sized vectors (GCC vector extensions, lanes past i1 masked),
+// so a cube costs about two instructions.
 using v4f = float __attribute__((vector_size(16)));
 using v4i = int32_t __attribute__((vector_size(16)));
 
@@ -64,9 +65,29 @@ inline v4f load4(const float* p) {
   __builtin_memcpy(&v, p, sizeof v);
   return v;
 }
+// Rows [r0, r1] of f as floats (whole rows: a loop of W that GCC vectorises).
+template <int W, int H>
+void float_rows(const Frame<W, H>& f, int r0, int r1, std::array<float, static_cast<size_t>(W * H)>& out) {
+  for (int j = r0; j <= r1; ++j) {
+    const uint8_t* r = f.row(j);
+    float* o = out.data() + j * W;
+    for (size_t i = 0; i < static_cast<size_t>(W); ++i) o[i] = static_cast<float>(r[i]);
+  }
+}
 
-template <int W, int H, class A>
-void window_sums(const A* a, const uint8_t* b, float fx, float fy, int i0, int i1, int j0, int j1, double& sum_gg,
+// The groups of four columns that hold columns i0 .. i1 (i1 the last pixel column a cube of
+// [i0, i1) reads): [column_group_lo(i0), column_group_hi(i1)), inside [0, W) (W % 4 == 0).
+constexpr int column_group_lo(int i0) { return i0 < 0 ? 0 : i0 & ~3; }
+template <int W>
+constexpr int column_group_hi(int i1) {
+  const int e = (i1 + 4) & ~3;
+  return e > W ? W : e;
+}
+static_assert(column_group_lo(5) == 4 && column_group_hi<32>(7) == 8 && column_group_hi<32>(8) == 12 &&
+              column_group_hi<32>(31) == 32, "groups of four columns around [i0, i1]");
+
+template <int W, int H>
+void window_sums(const float* a, const float* b, float fx, float fy, int i0, int i1, int j0, int j1, double& sum_gg,
                  double& sum_ge) {
   sum_gg = 0.0;
   sum_ge = 0.0;
@@ -77,14 +98,17 @@ void window_sums(const A* a, const uint8_t* b, float fx, float fy, int i0, int i
   PaddedRow<W>* s_bot = &s_b;
   PaddedRow<W>* e_bot = &e_b;
   for (int i = 0; i < W; ++i) xs[static_cast<size_t>(i)] = static_cast<float>(i) + 0.5f - fx;
+  // Columns [c_lo, c_hi) hold every column an unmasked lane reads (i0 .. i1); the masked
+  // lanes may read the zeros the padded rows start with.
+  const size_t c_lo = static_cast<size_t>(column_group_lo(i0)), c_hi = static_cast<size_t>(column_group_hi<W>(i1));
   auto load = [&](int j, PaddedRow<W>& sr, PaddedRow<W>& er) {
-    const A* ar = a + j * W;
-    const uint8_t* br = b + j * W;
-    for (size_t i = 0; i < static_cast<size_t>(W); ++i) {
-      const float av = static_cast<float>(ar[i]);
-      const float bv = static_cast<float>(br[i]);
-      sr[i] = av + bv;
-      er[i] = bv - av;
+    const float* ar = a + j * W;
+    const float* br = b + j * W;
+    for (size_t i = c_lo; i < c_hi; i += 4) {
+      const v4f av = load4(ar + i), bv = load4(br + i);
+      const v4f sv = av + bv, ev = bv - av;
+      __builtin_memcpy(&sr[i], &sv, sizeof sv);
+      __builtin_memcpy(&er[i], &ev, sizeof ev);
     }
   };
   const v4i lane = {0, 1, 2, 3};
@@ -132,10 +156,10 @@ void sample_position(float c, float inv_scale, int i, int& k, float& frac) {
   frac = x - static_cast<float>(k);
 }
 
-// o[x] = sum_t tw[t][x] v[x + t] over the whole row, four columns at a time.
+// o[x] = sum_t tw[t][x] v[x + t] for the columns [c_lo, c_hi), four at a time.
 template <int W, int NT>
-void tap_row(const float* v, const std::array<std::array<float, W>, 4>& tw, float* o) {
-  for (size_t c = 0; c < static_cast<size_t>(W); c += 4) {
+void tap_row(const float* v, const std::array<std::array<float, W>, 4>& tw, float* o, size_t c_lo, size_t c_hi) {
+  for (size_t c = c_lo; c < c_hi; c += 4) {
     v4f acc = load4(&tw[0][c]) * load4(v + c);
 #pragma GCC unroll 4
     for (size_t t = 1; t < static_cast<size_t>(NT); ++t) acc += load4(&tw[t][c]) * load4(v + c + t);
@@ -144,7 +168,7 @@ void tap_row(const float* v, const std::array<std::array<float, W>, 4>& tw, floa
 }
 
 template <int W, int H>
-void warp_expand(const Frame<W, H>& prev, float s, float fx, float fy, int i0, int i1, int j0, int j1,
+void warp_expand(const std::array<float, static_cast<size_t>(W * H)>& prev, float s, float fx, float fy, int i0, int i1, int j0, int j1,
                  std::array<float, static_cast<size_t>(W * H)>& out) {
   std::array<int, W> x0{};
   std::array<float, W> wx{};
@@ -171,23 +195,29 @@ void warp_expand(const Frame<W, H>& prev, float s, float fx, float fy, int i0, i
       tw[t + 1][u] += wx[u];
     }
   }
+  // Only the groups of four columns that window_sums reads ([c_lo, c_hi), the rest of a row
+  // stays unwritten); the taps reach at most kPad columns either side of them.
+  const size_t c_lo = static_cast<size_t>(column_group_lo(i0)), c_hi = static_cast<size_t>(column_group_hi<W>(i1));
+  const size_t v_lo = tapped && c_lo > static_cast<size_t>(kPad) ? c_lo - kPad : 0;
+  const size_t v_hi = tapped && c_hi + kPad < static_cast<size_t>(W) ? c_hi + kPad : static_cast<size_t>(W);
   std::array<float, static_cast<size_t>(W + 2 * kPad)> vp{};
   float* v = vp.data() + kPad;
   for (int j = j0; j <= j1; ++j) {
     int y0 = 0;
     float wy = 0.0f;
     sample_position<H>(fy, inv, j, y0, wy);
-    const uint8_t* r0 = prev.row(y0);
-    const uint8_t* r1 = r0 + W;
-    for (size_t x = 0; x < static_cast<size_t>(W); ++x) {
-      const float top = static_cast<float>(r0[x]);
-      v[x] = top + wy * (static_cast<float>(r1[x]) - top);
+    const float* r0 = prev.data() + y0 * W;
+    const float* r1 = r0 + W;
+    for (size_t x = v_lo; x < v_hi; x += 4) {  // groups of four (v_lo, v_hi, W: multiples of 4)
+      const v4f top = load4(r0 + x);
+      const v4f vx = top + wy * (load4(r1 + x) - top);
+      __builtin_memcpy(v + x, &vx, sizeof vx);
     }
     float* o = out.data() + j * W;
     if (tapped) {
-      if (taps == 2) tap_row<W, 2>(v + dmin, tw, o);
-      else if (taps == 3) tap_row<W, 3>(v + dmin, tw, o);
-      else tap_row<W, 4>(v + dmin, tw, o);
+      if (taps == 2) tap_row<W, 2>(v + dmin, tw, o, c_lo, c_hi);
+      else if (taps == 3) tap_row<W, 3>(v + dmin, tw, o, c_lo, c_hi);
+      else tap_row<W, 4>(v + dmin, tw, o, c_lo, c_hi);
       continue;
     }
     for (int i = i0; i <= i1; ++i) {
@@ -243,6 +273,14 @@ TtcFit fit_ttc(const Frame<W, H>& prev, const Frame<W, H>& cur, const TtcParams&
 
   double gg = 0.0;
   double ge = 0.0;
+  // The frames' rows as floats, converted once for the first sums and every refinement (rows
+  // of prev outside the window as the warp first reads them).
+  std::array<float, static_cast<size_t>(W * H)> prev_f, cur_f;
+  int pr_lo = j0, pr_hi = j1;  // rows of prev_f converted
+  if (!(full && centred) || p.refine > 0) {
+    float_rows(prev, j0, j1, prev_f);
+    float_rows(cur, j0, j1, cur_f);
+  }
   if (full && centred) {
     int64_t igg = 0;
     int64_t ige = 0;
@@ -250,7 +288,7 @@ TtcFit fit_ttc(const Frame<W, H>& prev, const Frame<W, H>& cur, const TtcParams&
     gg = static_cast<double>(igg) / 64.0;  // g = 8 G, et = 4 Et
     ge = static_cast<double>(ige) / 32.0;
   } else {
-    window_sums<W, H, uint8_t>(prev.px.data(), cur.px.data(), fx, fy, i0, i1, j0, j1, gg, ge);
+    window_sums<W, H>(prev_f.data(), cur_f.data(), fx, fy, i0, i1, j0, j1, gg, ge);
   }
   if (!(gg >= static_cast<double>(p.min_mean_g2) * cubes) || !(gg > 0.0)) return out;
   double s = scale_of(-ge / gg);
@@ -258,10 +296,26 @@ TtcFit fit_ttc(const Frame<W, H>& prev, const Frame<W, H>& cur, const TtcParams&
 
   std::array<float, static_cast<size_t>(W * H)> warped;
   for (int it = 0; it < p.refine && s > 0.5 && s < 2.0; ++it) {
-    warp_expand(prev, static_cast<float>(s), fx, fy, i0, i1, j0, j1, warped);
+    {
+      // The warp reads rows y0(j0) .. y0(j1) + 1 of prev (y0 grows with j).
+      int y_lo = 0, y_hi = 0;
+      float frac = 0.0f;
+      sample_position<H>(fy, 1.0f / static_cast<float>(s), j0, y_lo, frac);
+      sample_position<H>(fy, 1.0f / static_cast<float>(s), j1, y_hi, frac);
+      ++y_hi;
+      if (y_lo < pr_lo) {
+        float_rows(prev, y_lo, pr_lo - 1, prev_f);
+        pr_lo = y_lo;
+      }
+      if (y_hi > pr_hi) {
+        float_rows(prev, pr_hi + 1, y_hi, prev_f);
+        pr_hi = y_hi;
+      }
+    }
+    warp_expand<W, H>(prev_f, static_cast<float>(s), fx, fy, i0, i1, j0, j1, warped);
     double fgg = 0.0;
     double fge = 0.0;
-    window_sums<W, H, float>(warped.data(), cur.px.data(), fx, fy, i0, i1, j0, j1, fgg, fge);
+    window_sums<W, H>(warped.data(), cur_f.data(), fx, fy, i0, i1, j0, j1, fgg, fge);
     if (!(fgg > 0.0)) break;
     const double step = scale_of(-fge / fgg);
     s *= step;
