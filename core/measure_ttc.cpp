@@ -92,15 +92,24 @@ void window_sums(const float* a, const float* b, float fx, float fy, int i0, int
   sum_gg = 0.0;
   sum_ge = 0.0;
   if (j1 <= j0 || i1 <= i0) return;
-  PaddedRow<W> s_a{}, e_a{}, s_b{}, e_b{}, xs{};
+  // Columns [c_lo, c_hi) hold every column an unmasked lane reads (i0 .. i1); the masked
+  // lanes read at most four columns past c_hi, set to zero (x offsets: finite values).
+  const size_t c_lo = static_cast<size_t>(column_group_lo(i0)), c_hi = static_cast<size_t>(column_group_hi<W>(i1));
+  PaddedRow<W> s_a, e_a, s_b, e_b, xs;
+  const v4f zero4 = {};
+  for (PaddedRow<W>* r : {&s_a, &e_a, &s_b, &e_b}) __builtin_memcpy(r->data() + c_hi, &zero4, sizeof zero4);
+  {
+    const v4f lane_f = {0.5f, 1.5f, 2.5f, 3.5f};
+    for (size_t i = c_lo; i < c_hi + 4; i += 4) {
+      // (i + l) + 0.5 - fx lane by lane: i + l + 0.5 is exact in float, as it was per column.
+      const v4f x = (static_cast<float>(i) + lane_f) - fx;
+      __builtin_memcpy(&xs[i], &x, sizeof x);
+    }
+  }
   PaddedRow<W>* s_top = &s_a;  // the two rows of the band, swapped by pointer
   PaddedRow<W>* e_top = &e_a;
   PaddedRow<W>* s_bot = &s_b;
   PaddedRow<W>* e_bot = &e_b;
-  for (int i = 0; i < W; ++i) xs[static_cast<size_t>(i)] = static_cast<float>(i) + 0.5f - fx;
-  // Columns [c_lo, c_hi) hold every column an unmasked lane reads (i0 .. i1); the masked
-  // lanes may read the zeros the padded rows start with.
-  const size_t c_lo = static_cast<size_t>(column_group_lo(i0)), c_hi = static_cast<size_t>(column_group_hi<W>(i1));
   auto load = [&](int j, PaddedRow<W>& sr, PaddedRow<W>& er) {
     const float* ar = a + j * W;
     const float* br = b + j * W;
