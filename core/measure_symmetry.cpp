@@ -166,9 +166,8 @@ ColumnEstimate measure_symmetry(const QuantisedFrame<W, H>& qf, const FrameStats
   // axis (its mean is the confidence's, as over the whole profile), at the kScreened axes
   // whose mirrored levels differ least (sum of |left - right| over the pairs: an exact
   // mirror is 0 there however narrow its peak), and next to each of those (the parabola);
-  // the peak is the largest MI scored. 49 axes -> about 12 at 32x24 (3 screened axes, about
-  // 15, until branch perf2: docs/algorithms/heading.md).
-  constexpr int kScreened = 2;
+  // the peak is the largest MI scored. 49 axes -> about 15 at 32x24.
+  constexpr int kScreened = 3;
   constexpr int kGrid = 8;
   std::array<float, 2 * W> prof;
   prof.fill(-1.0f);
