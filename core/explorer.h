@@ -20,6 +20,7 @@
 #include <array>
 #include <cstdint>
 
+#include "core/branch_memory.h"
 #include "core/status.h"
 
 namespace lrnav::explore {
@@ -206,7 +207,11 @@ struct ExplorerConfig {
   float side_edge_step_m = 0.4f;      // edge search: step between probes of the chosen side (0 = off)
   int side_edge_max_steps = 8;
   float side_edge_timeout_s = 90.0f;
-  float side_memory_radius_m = 0.5f;  // no new probe this close to a point with walls both sides
+  // No new probe this close to a point probed before with walls both sides (at most half of
+  // side_probe_interval_m is used). 1.5 m: on a second pass the probe points fall anywhere
+  // between the first pass' ones (odometry drifts metres over a loop), and with 0.5 m a pass
+  // through a known corridor stopped every 3 m again (grid 0.60 -> 0.99 coverage, seed 1).
+  float side_memory_radius_m = 1.5f;
   // Opening cue: near a side opening the perception's heading is pulled 10-50 deg towards it
   // for seconds (in the simulated worlds a disagreement with the odometric heading of more than
   // heading_agree_deg had an opening within 2.5 m ahead on 99 % of follow frames). After
@@ -220,6 +225,11 @@ struct ExplorerConfig {
   // on the perceived heading instead, when it agreed with odometry, did no better.)
   float probe_align_max_deg = 20.0f;
   float side_cue_ahead_m = 2.0f;
+  // Branch memory at ends (core/branch_memory.h): the side probed first at an end stop is the
+  // exit taken least often (then least recently) from that place, a side found a wall there is
+  // probed last; the alternation of probe_left_first decides only a tie. false: alternation only.
+  bool branch_memory = true;
+  float branch_match_radius_m = 2.0f; // an end stop this close to a remembered one is that place
   uint32_t seed = 0x9e3779b9u;        // tie-breaks between equally taken directions
   float heading_snap_gain = 0.01f;    // odometric heading pulled onto the corridor axes per frame (0.05 let
                                       // a slowly growing pull near an opening drag the frame along)
@@ -232,6 +242,36 @@ struct ExplorerConfig {
   // pulled by the opening beside); false: the perception leads for heading_trust_s as after
   // any turn (the better choice with an unbiased heading, e.g. ground-truth perception).
   bool straight_keeps_frame = true;
+  // Pull rejection (docs/algorithms/explorer.md, "Pulled heading"): corridors are straight, so
+  // the corridor axis a frame implies (odometric yaw + perceived heading) stays put while the
+  // robot follows. A local anchor of it (pull_anchor_gain per frame from agreeing frames, after
+  // the settle time and pull_confirm_frames frames) flags a frame whose implied axis is more
+  // than pull_reject_deg off as pulled (an opening beside or ahead drags the measures towards
+  // it); while pulled, follow and approach steer on (and the lateral filter predicts with) the
+  // anchor's heading from odometry, and the snapped frame ignores the frame. A pull lasting
+  // pull_hold_m of travel restarts the anchor from the perception. 0 = off: off by default
+  // (with 3 deg and lateral_on_steered, seed 1 over the 7 free worlds: protective stops 57 -> 29,
+  // mean coverage 77.5 -> 89.6 %, clearance >= 0.15 m on 6 worlds instead of 3; but the built-in
+  // world's seed 2 misses the closed-loop gate by a hair, 0.1493 m and 79.7 %;
+  // docs/algorithms/explorer.md). 3 is the tuned value.
+  float pull_reject_deg = 0.0f;
+  float pull_anchor_gain = 0.03f;
+  int pull_confirm_frames = 10;
+  float pull_hold_m = 4.0f;
+  float pull_hold_s = 5.0f;           // ... or of this long (turning in place travels nothing)
+  float pull_max_deg = 20.0f;         // no verdict beyond this |heading| (the measures saturate)
+  float pull_anchor_max_deg = 10.0f;  // the anchor starts only from frames within this
+  // Follow's align turn in place (|heading error| > align_heading_deg) without room to rotate
+  // (Input::room_to_rotate false): reverse straight up to this far first (back_off_speed_mps;
+  // the safety layer checks the rear), then turn. 0 = off (turn at once): off by default, since
+  // 0.3 m cost clearance elsewhere in the closed loop (seed 1, with pull rejection: minimum
+  // clearance below 0.15 m on 3 of the 7 free worlds instead of 1; docs/algorithms/explorer.md).
+  float align_back_off_m = 0.0f;
+  // The lateral filter predicts the offset with the heading follow steers on (the pull anchor's
+  // when pulled, odometry's when fuse_odometry rejects the perception) instead of the perceived
+  // one. Off by default like the pull rejection it belongs to (alone it cost the built-in world's
+  // seed 3 coverage: 49.5 %).
+  bool lateral_on_steered = false;
   // Turns.
   float turn_tolerance_deg = 3.0f;
   float turn_gain = 3.0f;             // w per rad of remaining angle
@@ -299,6 +339,11 @@ struct ExplorerStats {
   uint32_t false_ends = 0;           // short distances not taken as an end: the way ahead is open
   uint32_t probes_deferred = 0;      // side-probe points passed on: no room to turn in place
   uint32_t room_back_offs = 0;       // end stops that reversed for room to turn (make_room)
+  uint32_t branch_revisits = 0;      // end stops at a place the branch memory knew
+  uint32_t branch_reordered = 0;     // ... where it changed the probe order from the alternation
+  uint32_t pulled_frames = 0;        // follow/approach frames steered on the pull anchor
+  uint32_t pull_resyncs = 0;         // pulls that outlasted pull_hold_m (anchor restarted)
+  uint32_t align_back_offs = 0;      // align turns that reversed first for room
   uint32_t state_entries[kStateCount] = {};
 };
 
@@ -331,6 +376,7 @@ class Explorer {
   [[nodiscard]] double pose_y() const { return est_y_; }
   [[nodiscard]] double pose_theta() const { return theta_ + theta_off_; }
   [[nodiscard]] int side_places() const { return n_places_; }
+  [[nodiscard]] const BranchMemory& branch_memory() const { return branches_; }
   // Entropy references used by the probe decision.
   [[nodiscard]] float corridor_entropy() const { return h_corridor_; }
   [[nodiscard]] float wall_entropy() const { return h_wall_; }
@@ -350,6 +396,7 @@ class Explorer {
   void start_scan(Reason r, int64_t t_us);
   void finish_scan(const Input& in);
   void finish_probe_side(const Input& in);
+  void choose_end_probe_order();
   [[nodiscard]] float side_threshold() const;
   [[nodiscard]] bool side_open(float h) const;
   [[nodiscard]] float elapsed_s(int64_t t_us) const;
@@ -363,6 +410,25 @@ class Explorer {
   bool side_probe_point(const Input& in);
   [[nodiscard]] bool room_for_side_probe(const Input& in);
   bool make_room(const Input& in, Command& c);
+  // Pull rejection (ExplorerConfig::pull_*): the anchor of the implied corridor axis.
+  void update_pull(const Input& in, double ds, bool settled);
+  [[nodiscard]] float steer_heading_deg(const Percept& p) const;  // the anchor's when pulled
+  bool pull_anchored_ = false;
+  int pull_n_ = 0;             // frames in the anchor so far
+  double pull_axis_ = 0.0;     // implied corridor axis (CCW rad, pose_theta()'s frame)
+  bool pulled_ = false;        // this frame's perceived heading is pulled
+  double pull_m_ = 0.0;        // travelled while pulled
+  int64_t pull_t0_us_ = 0;     // when the current pull began
+  [[nodiscard]] bool elapsed_pull_ok(int64_t t_us) const;  // the pull is younger than pull_hold_s
+  bool align_back_ = false;    // follow: reversing for room before the align turn
+  bool align_back_done_ = false;
+  double align_x_ = 0.0, align_y_ = 0.0;
+ public:
+  // The pull anchor (for logs and tests): established, this frame pulled, its heading.
+  [[nodiscard]] bool pull_anchored() const { return pull_anchored_; }
+  [[nodiscard]] bool heading_pulled() const { return pulled_; }
+  [[nodiscard]] float anchor_heading_deg() const;
+ private:
   bool room_active_ = false;   // make_room: reversing for room to turn
   bool room_done_ = false;     // ... done at this stop
   double room_x_ = 0.0, room_y_ = 0.0;
@@ -455,6 +521,8 @@ class Explorer {
   int sample_n_ = 0;
   float h_first_ = 0.0f;
   float h_second_ = 0.0f;
+  BranchMemory branches_{};    // ends and the exits taken from them (branch_memory)
+  int branch_place_ = -1;      // ... the entry of the current end stop
   bool left_first_ = true;     // side probed first at this end
   bool next_left_first_ = true;
 

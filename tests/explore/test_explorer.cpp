@@ -152,7 +152,11 @@ TEST(Explorer, StartupFacingAWallRecovers) {
 // --- follow ----------------------------------------------------------------------------
 
 TEST(Explorer, FollowSteersBackTowardsTheAxisAndTheCentre) {
-  Harness h;
+  // The scripted heading jumps from +10 to -10 deg with no rotation: the pull rejection
+  // (its own tests below) would hold the heading; this one tests the steering's signs.
+  ExplorerConfig c;
+  c.pull_reject_deg = 0.0f;
+  Harness h(c);
   h.to_follow();
   h.p = Harness::corridor(10.0f, 10.0f);  // turned 10 deg right of the axis
   h.run(0.5);
@@ -266,6 +270,167 @@ TEST(Explorer, FollowRejectsHeadingBurstsOdometryContradicts) {
   EXPECT_GT(max_w, 0.05f);
 }
 
+// --- pull rejection (ExplorerConfig::pull_*) ----------------------------------------
+
+// Follow on the axis until the anchor of the implied corridor axis is established, then ramp
+// the perceived heading to ramp_to_deg over ramp_s while odometry shows no rotation: the
+// measures pulled towards an opening.
+void pulled_ramp(Harness& h, float ramp_to_deg, double ramp_s) {
+  h.to_follow();
+  h.run(1.0);
+  ASSERT_TRUE(h.ex.pull_anchored());
+  const int n = static_cast<int>(ramp_s * 1e6 / static_cast<double>(h.dt));
+  for (int k = 1; k <= n; ++k) {
+    h.p.heading_deg = ramp_to_deg * static_cast<float>(k) / static_cast<float>(n);
+    h.step();
+  }
+  ASSERT_TRUE(h.ex.heading_pulled());
+}
+
+// The pull rejection on (off by default) with its tuned value, without side probes.
+ExplorerConfig no_side_probes() {
+  ExplorerConfig c;
+  c.side_probe_interval_m = 0.0f;
+  c.pull_reject_deg = 3.0f;
+  c.lateral_on_steered = true;
+  return c;
+}
+
+TEST(Explorer, APulledHeadingIsHeldFromOdometry) {
+  ExplorerConfig c = no_side_probes();
+  Harness h(c);
+  pulled_ramp(h, -15.0f, 1.0);
+  EXPECT_GT(h.ex.stats().pulled_frames, 0u);
+  EXPECT_NEAR(h.ex.anchor_heading_deg(), 0.0f, 1.0f) << "the robot did not rotate";
+  EXPECT_NEAR(h.cmd.w_radps, 0.0f, 0.03f) << "a pulled heading must not steer";
+  EXPECT_GT(h.cmd.v_mps, 0.3f) << "and does not slow the robot for an align turn";
+  // The same script without the rule: the robot turns right towards the opening.
+  ExplorerConfig off = c;
+  off.pull_reject_deg = 0.0f;
+  off.fuse_odometry = false;
+  Harness g(off);
+  g.to_follow();
+  g.run(1.0);
+  g.p.heading_deg = -15.0f;
+  g.step();
+  EXPECT_LT(g.cmd.w_radps, -0.1f);
+}
+
+TEST(Explorer, TheAnchorFollowsARotationThePerceptionSees) {
+  // The robot turns (odometry) and the perceived heading moves with it: no pull.
+  ExplorerConfig c = no_side_probes();
+  Harness h(c);
+  h.to_follow();
+  h.run(1.0);
+  ASSERT_TRUE(h.ex.pull_anchored());
+  h.script = [](Harness& s) {
+    // Perceived heading = -(odometric rotation): what an unbiased measure reads.
+    s.p.heading_deg = static_cast<float>(-s.odom.theta_rad / kDeg);
+  };
+  h.odom.theta_rad = 4.0 * kDeg;  // a rotation odometry saw (a bump)
+  h.step();
+  EXPECT_FALSE(h.ex.heading_pulled());
+  EXPECT_LT(h.cmd.w_radps, 0.0f) << "turned left of the axis: steer right on the perception";
+}
+
+TEST(Explorer, APullEndsWhenThePerceptionAgreesAgain) {
+  ExplorerConfig c = no_side_probes();
+  Harness h(c);
+  pulled_ramp(h, -15.0f, 1.0);
+  h.p.heading_deg = 0.5f;
+  h.step();
+  EXPECT_FALSE(h.ex.heading_pulled());
+}
+
+TEST(Explorer, ALastingPullRestartsTheAnchorFromThePerception) {
+  ExplorerConfig c = no_side_probes();
+  c.fuse_odometry = false;  // the odometric frame's own re-sync is tested above
+  Harness h(c);
+  pulled_ramp(h, -15.0f, 1.0);
+  h.run(static_cast<double>(c.pull_hold_s) + 0.2);
+  EXPECT_GT(h.ex.stats().pull_resyncs, 0u);
+  EXPECT_FALSE(h.ex.heading_pulled());
+  EXPECT_LT(h.cmd.w_radps, -0.05f) << "after the hold the perception steers again";
+}
+
+TEST(Explorer, TheAnchorStartsOnlyFromViewsAlongTheCorridor) {
+  ExplorerConfig c = no_side_probes();
+  c.fuse_odometry = false;
+  Harness h(c);
+  h.p.heading_deg = c.pull_anchor_max_deg + 5.0f;
+  h.script = [](Harness& s) { s.odom.theta_rad = 0.0; };  // held: the heading stays what it reads
+  h.to_follow();
+  h.run(1.0);
+  EXPECT_FALSE(h.ex.pull_anchored());
+  h.p.heading_deg = 0.0f;
+  h.run(1.0);
+  EXPECT_TRUE(h.ex.pull_anchored());
+  // Beyond pull_max_deg there is no verdict: a pull that was not one before is not one now.
+  h.p.heading_deg = c.pull_max_deg + 5.0f;
+  h.step();
+  EXPECT_FALSE(h.ex.heading_pulled());
+}
+
+TEST(Explorer, ApproachSteersOnTheAnchorWhenPulled) {
+  ExplorerConfig c = no_side_probes();
+  Harness h(c);
+  pulled_ramp(h, -15.0f, 0.6);
+  h.p.distance_m = 1.4f;
+  ASSERT_TRUE(h.run_until(State::approach, 1.0));
+  h.step();
+  EXPECT_TRUE(h.ex.heading_pulled());
+  EXPECT_NEAR(h.cmd.w_radps, 0.0f, 0.03f);
+}
+
+TEST(Explorer, TheLateralPredictionUsesTheHeldHeading) {
+  ExplorerConfig c = no_side_probes();
+  Harness h(c);
+  h.p.lateral_valid = true;
+  h.p.lateral_m = 0.0f;
+  h.p.width_m = 2.0f;
+  h.to_follow();
+  h.run(1.0);
+  ASSERT_TRUE(h.ex.lateral_known());
+  h.p.lateral_valid = false;  // prediction only from here
+  const double x0 = h.odom.x_m;
+  pulled_ramp(h, -15.0f, 0.3);
+  h.run(2.5);
+  ASSERT_TRUE(h.ex.heading_pulled());
+  ASSERT_GT(h.odom.x_m - x0, 0.8);
+  EXPECT_NEAR(h.ex.lateral_m(), 0.0f, 0.05f) << "a pulled heading must not move the offset";
+}
+
+TEST(Explorer, TheAlignTurnWithoutRoomReversesFirst) {
+  ExplorerConfig c = no_side_probes();
+  c.fuse_odometry = false;
+  c.pull_reject_deg = 0.0f;
+  c.align_back_off_m = 0.3f;  // off by default (docs/algorithms/explorer.md)
+  Harness h(c);
+  h.to_follow();
+  h.p.heading_deg = c.align_heading_deg + 10.0f;  // far off the axis: align in place
+  h.room = false;
+  h.rotates = false;  // the heading stays beyond the align limit
+  const double x0 = h.odom.x_m;  // where the back-off starts
+  h.step();
+  EXPECT_EQ(h.ex.stats().align_back_offs, 1u);
+  h.run(0.8);  // braking from the follow speed (the command's slew limit)
+  EXPECT_LT(h.cmd.v_mps, 0.0f) << "no room to rotate: reverse first";
+  EXPECT_NEAR(h.cmd.w_radps, 0.0f, 1e-6f);
+  h.run(static_cast<double>(c.align_back_off_m / c.back_off_speed_mps) + 1.5);
+  EXPECT_NEAR(h.odom.x_m - x0, -c.align_back_off_m, 0.05);
+  EXPECT_GT(h.cmd.w_radps, 0.1f) << "then the align turn";
+  EXPECT_NEAR(h.cmd.v_mps, 0.0f, 1e-3f);
+  EXPECT_EQ(h.ex.stats().align_back_offs, 1u) << "once per align episode";
+  // With room the turn starts at once.
+  Harness g(c);
+  g.to_follow();
+  g.p.heading_deg = c.align_heading_deg + 10.0f;
+  g.run(0.3);
+  EXPECT_GT(g.cmd.w_radps, 0.1f);
+  EXPECT_GE(g.cmd.v_mps, 0.0f);
+  EXPECT_EQ(g.ex.stats().align_back_offs, 0u);
+}
+
 TEST(Explorer, FollowStopsAtTheEndAfterConfirmation) {
   Harness h;
   h.to_follow();
@@ -294,6 +459,31 @@ TEST(Explorer, ApproachCreepsToTheTurnPointByOdometry) {
   ASSERT_TRUE(h.run_until(State::stop_at_end, 5.0));
   EXPECT_TRUE(h.saw(State::approach, State::stop_at_end, Reason::at_turn_point));
   EXPECT_NEAR(h.odom.x_m - x0, 1.4 - h.cfg.turn_distance_m, 0.12);
+}
+
+// Near the end wall the perceived heading is pulled towards a junction's open side: once the
+// snapped odometric frame is aligned the approach holds it instead of turning with the pull.
+TEST(Explorer, ApproachSteersOnTheOdometricFrameNotOnAPulledHeading) {
+  Harness h;
+  h.to_follow();
+  h.run(0.5);  // agreeing frames align the snapped frame
+  h.p = Harness::corridor(1.4f, 30.0f);  // pulled 30 deg to the right of the axis
+  ASSERT_TRUE(h.run_until(State::approach, 1.0));
+  double max_dev = 0.0;
+  while (h.ex.state() == State::approach) {
+    h.step();
+    max_dev = std::fmax(max_dev, std::fabs(h.odom.theta_rad));
+  }
+  EXPECT_TRUE(h.saw(State::approach, State::stop_at_end, Reason::at_turn_point));
+  EXPECT_LT(max_dev, 2.0 * kDeg) << "the pulled heading (would be a CCW turn) must not steer";
+
+  Harness g;  // no aligned frame yet (no follow frames past the settle time): the perception steers
+  ASSERT_TRUE(g.run_until(State::follow, 2.0));
+  g.p = Harness::corridor(1.4f, 20.0f);
+  g.run(g.cfg.follow_settle_s + 0.1);
+  ASSERT_TRUE(g.run_until(State::approach, 1.0));
+  g.step();
+  EXPECT_GT(g.cmd.w_radps, 0.0f);
 }
 
 TEST(Explorer, ApproachEndsWhenTheEstimateReachesTheTurnPoint) {
@@ -683,6 +873,108 @@ TEST(Explorer, ProbeOrderAlternatesBetweenEnds) {
   EXPECT_LT(h.cmd.w_radps, 0.0f) << "second end: right first";
   ASSERT_TRUE(h.run_until(State::follow, 10.0));
   EXPECT_NEAR(h.odom.theta_rad, 0.0, 4.0 * kDeg);
+}
+
+// Branch memory at ends: three end stops at one place (each 0.4-0.6 m on from the last, every
+// side open). The alternation (right first here) would turn right at the third stop, into the
+// exit already taken at the first; the memory probes the never-taken left side first.
+struct EndTurns {
+  std::vector<float> first_w;  // sign of the first probe's rotation at each stop (> 0: left)
+  ExplorerStats stats;
+};
+EndTurns three_stops_at_one_place(bool memory) {
+  ExplorerConfig c;
+  c.probe_left_first = false;
+  c.branch_memory = memory;
+  Harness h(c);
+  h.script = [](Harness& hh) {
+    const State s = hh.ex.state();
+    hh.p = Harness::corridor(s == State::startup ? 10.0f : 1.4f);
+    if (s == State::probe_first || s == State::probe_second) {
+      hh.p.heading_valid = false;
+      hh.p.entropy = 5.0f;  // every side open
+    } else if (s == State::stop_at_end || s == State::turn || s == State::turn_around) {
+      hh.p.heading_valid = false;
+      hh.p.entropy = 3.0f;  // the end wall
+    }
+  };
+  EndTurns r;
+  EXPECT_TRUE(h.run_until(State::follow, 2.0));
+  for (int stop = 0; stop < 3; ++stop) {
+    EXPECT_TRUE(h.run_until(State::probe_first, 15.0)) << "stop " << stop;
+    h.run(0.3);
+    r.first_w.push_back(h.cmd.w_radps);
+    EXPECT_TRUE(h.run_until(State::follow, 10.0)) << "stop " << stop;
+  }
+  r.stats = h.ex.stats();
+  return r;
+}
+
+TEST(Explorer, BranchMemoryProbesTheExitNotTakenFirstAtAKnownEnd) {
+  const EndTurns mem = three_stops_at_one_place(true);
+  ASSERT_EQ(mem.first_w.size(), 3u);
+  EXPECT_LT(mem.first_w[0], 0.0f) << "first stop: right (the alternation)";
+  EXPECT_GT(mem.first_w[1], 0.0f) << "second stop: left (the alternation; no memory of these exits)";
+  EXPECT_GT(mem.first_w[2], 0.0f) << "third stop: left, not the right exit taken at the first";
+  EXPECT_EQ(mem.stats.branch_revisits, 2u);
+  EXPECT_EQ(mem.stats.branch_reordered, 1u);
+  EXPECT_EQ(mem.stats.turns, 3u);
+
+  const EndTurns alt = three_stops_at_one_place(false);
+  ASSERT_EQ(alt.first_w.size(), 3u);
+  EXPECT_LT(alt.first_w[2], 0.0f) << "without the memory: the alternation, right";
+  EXPECT_EQ(alt.stats.branch_revisits, 0u);
+  EXPECT_EQ(alt.stats.branch_reordered, 0u);
+}
+
+// The end stop's probes are recorded at its place (walls, openings, the exit taken), and
+// stops within the radius are that place; at stop 2 the remembered wall is a candidate again
+// and is probed last (here the alternation agrees; BranchMemory.AKnownWallComesLast... has
+// the order on its own).
+TEST(Explorer, BranchMemoryRecordsTheProbesAndExitsOfAnEnd) {
+  ExplorerConfig c;
+  c.probe_left_first = false;  // alternation: right, left, right
+  Harness h(c);
+  int stop = 0;
+  h.script = [&stop](Harness& hh) {
+    const State s = hh.ex.state();
+    hh.p = Harness::corridor(s == State::startup ? 10.0f : 1.4f);
+    if (s == State::probe_first || s == State::probe_second) {
+      hh.p.heading_valid = false;
+      // Stop 0 faces +x: right (-y) a wall, left (+y) open. Then the robot faces +y; at
+      // stop 1 left is -x and right +x; the memory knows -y is a wall (not a candidate).
+      const double th = hh.odom.theta_rad;
+      hh.p.entropy = std::fabs(wrap_pi(th + kPi / 2)) < 30.0 * kDeg ? 3.0f : 5.0f;
+    } else if (s == State::stop_at_end || s == State::turn || s == State::turn_around) {
+      hh.p.heading_valid = false;
+      hh.p.entropy = 3.0f;
+    }
+  };
+  ASSERT_TRUE(h.run_until(State::follow, 2.0));
+  ASSERT_TRUE(h.run_until(State::probe_first, 15.0));
+  h.run(0.3);
+  EXPECT_LT(h.cmd.w_radps, 0.0f) << "stop 0: right first";
+  ASSERT_TRUE(h.run_until(State::follow, 15.0));
+  EXPECT_TRUE(h.saw(State::probe_second, State::follow, Reason::second_side_open));
+  EXPECT_NEAR(h.odom.theta_rad, kPi / 2, 5.0 * kDeg);
+  const lrnav::explore::BranchMemory& m = h.ex.branch_memory();
+  ASSERT_EQ(m.size(), 1);
+  EXPECT_NE(m.place(0).closed & (1u << 3), 0u) << "-y is a wall";
+  EXPECT_NE(m.place(0).open & (1u << 1), 0u) << "+y is open";
+  EXPECT_EQ(m.place(0).taken[1], 1u);
+  ++stop;
+  ASSERT_TRUE(h.run_until(State::probe_first, 15.0));
+  h.run(0.3);
+  EXPECT_GT(h.cmd.w_radps, 0.0f) << "stop 1 (facing +y): left first, the alternation (no wall among -x/+x)";
+  ASSERT_TRUE(h.run_until(State::follow, 15.0));
+  EXPECT_NEAR(std::fabs(h.odom.theta_rad), kPi, 5.0 * kDeg);  // took -x
+  // Stop 2 faces -x: left is -y (the wall), right +y (taken once): +y first, and it is open.
+  ASSERT_TRUE(h.run_until(State::probe_first, 15.0));
+  h.run(0.3);
+  EXPECT_LT(h.cmd.w_radps, 0.0f) << "stop 2 (facing -x): right (+y) first, the wall (-y) last";
+  ASSERT_TRUE(h.run_until(State::follow, 15.0));
+  EXPECT_TRUE(h.saw(State::probe_first, State::follow, Reason::first_side_open));
+  EXPECT_EQ(m.size(), 1) << "every stop was at the one place";
 }
 
 TEST(Explorer, OpenSideNeedsMoreEntropyThanTheWall) {
@@ -1098,6 +1390,14 @@ TEST(Explorer, ValidateNamesTheBadField) {
   c.open_ahead_drop_bits = -0.1f;
   EXPECT_FALSE(validate(c, &why).ok());
   EXPECT_STREQ(why, "open_ahead_drop_bits must be 0..8");
+  c = {};
+  c.pull_anchor_max_deg = 30.0f;  // beyond pull_max_deg
+  EXPECT_FALSE(validate(c, &why).ok());
+  EXPECT_STREQ(why, "pull_anchor_max_deg must be 0.5..pull_max_deg");
+  c = {};
+  c.align_back_off_m = -0.1f;
+  EXPECT_FALSE(validate(c, &why).ok());
+  EXPECT_STREQ(why, "align_back_off_m must be 0..2");
   c = {};
   c.scan_step_deg = NAN;
   EXPECT_FALSE(validate(c, &why).ok());
