@@ -83,8 +83,9 @@ std::string link_reason(const LinkView& was, const LinkView& now) {
 void write_row(std::FILE* f, double t_s, const ServedRobot& r, const char* state, const char* reason) {
   const sim::Pose& p = r.base().truth();
   // Columns of lrnav sim --log; perception and the safety layer are not running (the client
-  // drives), so their columns are empty / 0; the 11 issue-10 columns are left empty.
-  std::fprintf(f, "%.4f,%.4f,%.4f,%.3f,%.4f,%.3f,%s,,,%d,0,0,%.4f,%.4f,%.4f,%.3f,0,%s,,,,,,,,,,,\n", t_s, p.x_m, p.z_m,
+  // drives), so their columns are empty / 0; the 11 issue-10 columns and odo_heading_deg (no
+  // explorer here) are left empty.
+  std::fprintf(f, "%.4f,%.4f,%.4f,%.3f,%.4f,%.3f,%s,,,%d,0,0,%.4f,%.4f,%.4f,%.3f,0,%s,,,,,,,,,,,,\n", t_s, p.x_m, p.z_m,
                p.yaw_deg, r.base().true_v_mps(), r.base().true_w_dps(), state, r.base().in_contact() ? 1 : 0,
                r.scorer().last_clearance_m(), r.scorer().coverage(), r.cmd_v_mps(), r.cmd_w_dps_right(), reason);
 }

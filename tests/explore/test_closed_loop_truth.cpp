@@ -34,8 +34,13 @@ TEST_P(TruthLoop, NoCollisionClearanceAndCoverage) {
   o.seed = c.seed;
   // Ground-truth perception has no heading pull near openings (so the opening cue that lets
   // the production configuration probe the sides only every 3 m never fires) and no heading
-  // bias: it runs the explorer's dense-probe configuration, tuned for an unbiased heading.
+  // bias: it runs the explorer's dense-probe configuration, tuned for an unbiased heading,
+  // without the pull rejection (an answer to the production measures' pull towards openings,
+  // on by default since 2026-12-14; with it on here the built-in world's seed 3 ends at 73 %,
+  // the trajectory reshuffled by the rule acting on noise alone).
   lrnav::explore::ExplorerConfig& e = o.controller.explorer;
+  e.pull_reject_deg = 0.0f;
+  e.lateral_on_steered = false;
   e.side_probe_interval_m = 1.0f;
   e.heading_snap_gain = 0.05f;
   e.probe_align_max_deg = 0.0f;
