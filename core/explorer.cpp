@@ -70,6 +70,7 @@ const char* reason_name(Reason r) {
     case Reason::way_ahead_open: return "way_ahead_open";
     case Reason::turn_blocked: return "turn_blocked";
     case Reason::opening_cue: return "opening_cue";
+    case Reason::wall_ahead: return "wall_ahead";
   }
   return "unknown";
 }
@@ -159,6 +160,12 @@ Status validate(const ExplorerConfig& c, const char** why) {
   else if (!in(c.blocked_radius_m, 0.1f, 10.0f)) w = "blocked_radius_m must be 0.1..10";
   else if (!in(c.blocked_retry_s, 0.1f, 600.0f)) w = "blocked_retry_s must be 0.1..600";
   else if (!in(c.blocked_seen_wall_m, 0.0f, 5.0f)) w = "blocked_seen_wall_m must be 0..5";
+  else if (!in(c.sonar_guard_m, 0.0f, 2.0f)) w = "sonar_guard_m must be 0..2";
+  else if (!in(c.sonar_guard_axis_deg, 0.0f, 45.0f)) w = "sonar_guard_axis_deg must be 0..45";
+  else if (!in(c.scan_ahead_drop_bits, 0.0f, 8.0f)) w = "scan_ahead_drop_bits must be 0..8";
+  else if (!in(c.keep_right_wall_m, 0.0f, 3.0f)) w = "keep_right_wall_m must be 0..3";
+  else if (!in(c.keep_right_max_m, 0.0f, 1.5f)) w = "keep_right_max_m must be 0..1.5";
+  else if (!in(c.keep_right_min_width_m, 0.0f, 10.0f)) w = "keep_right_min_width_m must be 0..10";
   else if (!in(c.startup_timeout_s, 0.1f, 600.0f)) w = "startup_timeout_s must be 0.1..600";
   else if (c.startup_valid_frames < 1 || c.startup_valid_frames > 1000) w = "startup_valid_frames must be 1..1000";
   if (why != nullptr) *why = w != nullptr ? w : "";
@@ -286,6 +293,8 @@ void Explorer::enter(State s, Reason r, int64_t t_us) {
   state_t0_us_ = t_us;
   end_frames_ = 0;
   stall_since_us_ = -1;
+  if (s == State::back_off) back_dir_chosen_ = false;
+  if (s == State::recover) scan_ahead_ = r == Reason::wall_ahead;
   if (s == State::follow) {
     last_valid_us_ = t_us;      // the invalid-perception timer restarts in a new corridor
     end_head_ = end_n_ = 0;     // the perception restarts: so does the end check
@@ -465,7 +474,7 @@ Command Explorer::follow(const Input& in) {
   if (!settling && side_probe_point(in)) return {};
   float target_deg = 0.0f;
   if (lateral_known())
-    target_deg = -clampf(cfg_.lateral_gain * lat_m_ / kDeg, -cfg_.max_lateral_heading_deg,
+    target_deg = -clampf(cfg_.lateral_gain * (lat_m_ - keep_right_m()) / kDeg, -cfg_.max_lateral_heading_deg,
                          cfg_.max_lateral_heading_deg);
   // Heading to steer on: the perception's filtered heading, unless (fuse_odometry) it
   // disagrees with the odometric heading against the corridor axis of the snapped frame by
@@ -685,7 +694,22 @@ void Explorer::finish_scan(const Input& in) {
     if (len > best_len) { best_len = len; best_start = i; }
   }
   if (best_len == 0) best_len = 1;
-  const float best_cw = (static_cast<float>(best_start) + 0.5f * static_cast<float>(best_len - 1)) * step;
+  float best_cw = (static_cast<float>(best_start) + 0.5f * static_cast<float>(best_len - 1)) * step;
+  if (scan_ahead_) {
+    // After a wall guard the robot was heading along the corridor, only steered 15-45 deg
+    // off it: both ways along it look alike, and the one ahead is the one not yet explored.
+    // The best direction of the front half wins when it is within scan_ahead_drop_bits of the
+    // best overall.
+    float front_h = -1.0f, front_cw = 0.0f;
+    for (int i = 0; i < n; ++i) {
+      const float cw = static_cast<float>(i) * step;
+      if (cw > 90.0f && cw < 270.0f) continue;
+      const float h = around(cw, 2.0f * step);
+      if (h > front_h) { front_h = h; front_cw = cw; }
+    }
+    if (front_h >= best_h - cfg_.scan_ahead_drop_bits) best_cw = front_cw;
+    scan_ahead_ = false;
+  }
   turn_to_cw(best_cw, Reason::scan_best_entropy);
 }
 
@@ -720,6 +744,16 @@ void Explorer::reset_lateral() {
   lat_resync_sum_ = lat_resync_w_ = 0.0f;
   lat_since_m_ = 0.0;
   close_frames_ = 0;
+}
+
+// The lateral offset follow steers to: right of the centre line by as much as keeps the right
+// wall keep_right_wall_m from the robot's centre (0 in corridors up to twice that wide), at
+// most keep_right_max_m. A wide corridor is then swept on its right half going and on its other
+// half coming back (coverage within 1 m: a 3 m corridor driven along its centre both ways
+// leaves 0.5 m strips along both walls), and people have the left to pass.
+float Explorer::keep_right_m() const {
+  if (cfg_.keep_right_wall_m <= 0.0f || width_m_ < cfg_.keep_right_min_width_m) return 0.0f;
+  return clampf(0.5f * width_m_ - cfg_.keep_right_wall_m, 0.0f, cfg_.keep_right_max_m);
 }
 
 bool Explorer::lateral_known() const {
@@ -1105,35 +1139,11 @@ bool Explorer::on_path_blocked(const Input& in, int64_t t) {
     blocked_next_ = (blocked_next_ + 1) % kBlockedPlaces;
   }
   if (state_ == State::side_advance) {
-    // The side advance creeps along the axis to an opening's centre: the blocked place
-    // bounds the opening. Searching its far edge (phase 1): the search ends here, and the
-    // robot drives (back) to the centre of what it found open; driving to the centre (phase
-    // 4): the centre is out of reach, the robot turns into the opening where it is.
-    if (advance_phase_ == 1) {
-      const double dx = in.odom.x_m - back_x_, dy = in.odom.y_m - back_y_;
-      s_along_ += std::sqrt(dx * dx + dy * dy);
-      const double near = -0.5 * static_cast<double>(cfg_.side_probe_interval_m);
-      centre_s_ = 0.5 * (near + s_along_);
-      centre_known_ = true;
-      back_x_ = in.odom.x_m;
-      back_y_ = in.odom.y_m;
-      advance_phase_ = 4;
-    } else {
-      start_turn(State::turn, advance_sign_ * kPi / 2.0 + (axis_goal_ - turned_), Reason::path_blocked, t);
-    }
+    side_advance_blocked(in, Reason::path_blocked, t);
     return true;
   }
   if (reversing) {  // the rear is blocked as well: go on without the back-off
-    const uint8_t was = blocked_back_;
-    blocked_back_ = 0;
-    if (was == 1) {
-      ++stats_.ends;
-      blocked_stop_ = true;
-      enter(State::stop_at_end, Reason::path_blocked, t);
-    } else {
-      scan_for_junction_ = false;
-      start_scan(Reason::path_blocked, t);
-    }
+    back_off_blocked(Reason::path_blocked, t);
     return true;
   }
   back_x_ = in.odom.x_m;
@@ -1178,6 +1188,98 @@ bool Explorer::stopped_at_seen_wall(const Input& in) const {
                        (state_ == State::side_advance && (advance_phase_ == 1 || advance_phase_ == 4));
   const Percept& p = in.percept;
   return forward && p.valid && p.distance_valid && p.distance_m <= cfg_.blocked_seen_wall_m;
+}
+
+// The side advance creeps along the axis to an opening's centre: a blocked way bounds the
+// opening. Searching its far edge (phase 1): the search ends here, and the robot drives (back)
+// to the centre of what it found open; driving to the centre (phase 4): the centre is out of
+// reach, the robot turns into the opening where it is.
+void Explorer::side_advance_blocked(const Input& in, Reason why, int64_t t) {
+  if (advance_phase_ == 1) {
+    const double dx = in.odom.x_m - back_x_, dy = in.odom.y_m - back_y_;
+    s_along_ += std::sqrt(dx * dx + dy * dy);
+    const double near = -0.5 * static_cast<double>(cfg_.side_probe_interval_m);
+    centre_s_ = 0.5 * (near + s_along_);
+    centre_known_ = true;
+    back_x_ = in.odom.x_m;
+    back_y_ = in.odom.y_m;
+    advance_phase_ = 4;
+  } else {
+    start_turn(State::turn, advance_sign_ * kPi / 2.0 + (axis_goal_ - turned_), why, t);
+  }
+}
+
+// A back-off whose rear is closed: go on without it.
+void Explorer::back_off_blocked(Reason why, int64_t t) {
+  const uint8_t was = blocked_back_;
+  blocked_back_ = 0;
+  if (was == 1 || was == 3) {
+    if (was == 1) ++stats_.ends;
+    blocked_stop_ = true;
+    enter(State::stop_at_end, why, t);
+  } else {
+    scan_for_junction_ = false;
+    start_scan(why, t);
+  }
+}
+
+// The wall guard (ExplorerConfig::sonar_guard_m): the sonars see the path of the last command
+// closed within the guard distance while the robot translates. Returns true when it reacted
+// (the state changed; the command of this step is zero).
+Explorer::Guard Explorer::on_wall_guard(const Input& in, const Command& cmd, int64_t t) {
+  if (cfg_.sonar_guard_m <= 0.0f || cfg_.path_free == nullptr) return Guard::none;
+  if (in.path_stopped || in.path_blocked) return Guard::none;  // the layer's own reaction
+  const bool translating = std::fabs(cmd.v_mps) >= 0.01f;
+  const bool rotating_state = state_ == State::turn || state_ == State::turn_around || state_ == State::probe_first ||
+                              state_ == State::probe_second || state_ == State::scan ||
+                              (state_ == State::side_advance && !(advance_phase_ == 1 || advance_phase_ == 4));
+  if (!translating) {
+    // A rotation in place whose sweep the sonars see closed (the layer would stop it: its
+    // corners come within turn_margin of a wall): make room first, straight back (or ahead),
+    // then do it again: at an end the probe starts over, elsewhere a scan.
+    if (!rotating_state || std::fabs(cmd.w_radps) < 1e-3f) return Guard::none;
+    const float free_m = cfg_.path_free(cfg_.path_free_ctx, 0.0f, cmd.w_radps);
+    if (!(free_m >= 0.0f) || free_m > 0.0f) return Guard::none;
+    ++stats_.wall_guards;
+    ++stats_.rotation_guards;
+    const bool probing = state_ == State::probe_first || state_ == State::probe_second ||
+                         state_ == State::turn || state_ == State::turn_around;
+    back_x_ = in.odom.x_m;
+    back_y_ = in.odom.y_m;
+    blocked_back_ = probing ? 3 : 4;
+    enter(State::back_off, Reason::wall_ahead, t);
+    return Guard::stop;
+  }
+  const bool forward = cmd.v_mps > 0.0f;
+  const bool advancing = state_ == State::side_advance && (advance_phase_ == 1 || advance_phase_ == 4);
+  const bool guarded = (forward && (state_ == State::follow || state_ == State::approach)) || advancing ||
+                       state_ == State::back_off;
+  const float free_m = cfg_.path_free(cfg_.path_free_ctx, cmd.v_mps, cmd.w_radps);
+  if (!(free_m >= 0.0f) || free_m >= cfg_.sonar_guard_m) return Guard::none;
+  if (!guarded) {  // the slew limit's remainder of an earlier motion (a turn begun while reversing)
+    ++stats_.wall_brakes;
+    return Guard::brake;
+  }
+  ++stats_.wall_guards;
+  if (advancing) {
+    side_advance_blocked(in, Reason::wall_ahead, t);
+  } else if (state_ == State::back_off) {
+    back_off_blocked(Reason::wall_ahead, t);
+  } else {
+    const Percept& p = in.percept;
+    const float lim = cfg_.sonar_guard_axis_deg;
+    const bool aligned = std::fabs(odo_heading_deg()) <= lim &&
+                         (!(p.valid && p.heading_valid) || std::fabs(p.heading_deg) <= lim);
+    if (aligned) {  // the corridor's end, seen by the sonars before the camera
+      ++stats_.ends;
+      ++stats_.wall_guard_ends;
+      enter(State::stop_at_end, Reason::wall_ahead, t);
+    } else {  // a side wall the robot was steered at: find the corridor again
+      from_blocked_turn_ = !in.room_to_rotate;  // no room to turn: back off before the scan
+      enter(State::recover, Reason::wall_ahead, t);
+    }
+  }
+  return Guard::stop;
 }
 
 Command Explorer::step(const Input& in) {
@@ -1448,14 +1550,28 @@ Command Explorer::step(const Input& in) {
       break;
     }
     case State::back_off: {
+      if (!back_dir_chosen_) {
+        back_dir_chosen_ = true;
+        // Reverse, unless the sonars see the rear closed within the guard distance and the
+        // front farther open: then the room is ahead (a robot wedged at a wall behind it, whose
+        // rotation the layer holds, otherwise backs off into that wall for ever).
+        back_dir_ = -1.0f;
+        if (cfg_.path_free != nullptr && cfg_.sonar_guard_m > 0.0f) {
+          const float rear = cfg_.path_free(cfg_.path_free_ctx, -cfg_.back_off_speed_mps, 0.0f);
+          const float front = cfg_.path_free(cfg_.path_free_ctx, cfg_.back_off_speed_mps, 0.0f);
+          if (rear >= 0.0f && rear < cfg_.sonar_guard_m && front > rear + 0.1f) back_dir_ = 1.0f;
+        }
+        if (back_dir_ > 0.0f) ++stats_.forward_back_offs;
+      }
       const double dx = in.odom.x_m - back_x_, dy = in.odom.y_m - back_y_;
-      const float goal = blocked_back_ != 0 ? cfg_.blocked_back_off_m : cfg_.back_off_m;
-      const float limit = blocked_back_ != 0 ? cfg_.back_off_timeout_s + goal / cfg_.back_off_speed_mps
+      const bool long_back = blocked_back_ == 1 || blocked_back_ == 2;  // room for a person to pass
+      const float goal = long_back ? cfg_.blocked_back_off_m : cfg_.back_off_m;
+      const float limit = long_back ? cfg_.back_off_timeout_s + goal / cfg_.back_off_speed_mps
                                              : cfg_.back_off_timeout_s;
       if (std::sqrt(dx * dx + dy * dy) >= static_cast<double>(goal) || elapsed_s(t) > limit) {
-        if (blocked_back_ == 1) {  // forward was blocked: the way ahead counts as an end
+        if (blocked_back_ == 1 || blocked_back_ == 3) {  // forward was blocked: the way ahead counts as an end
+          if (blocked_back_ == 1) ++stats_.ends;          // 3: a probe's turn, its end counted already
           blocked_back_ = 0;
-          ++stats_.ends;
           blocked_stop_ = true;
           enter(State::stop_at_end, Reason::path_blocked, t);
         } else {
@@ -1464,7 +1580,7 @@ Command Explorer::step(const Input& in) {
           start_scan(Reason::backed_off, t);
         }
       } else {
-        c = {-cfg_.back_off_speed_mps, 0.0f};
+        c = {back_dir_ * cfg_.back_off_speed_mps, 0.0f};
       }
       break;
     }
@@ -1498,6 +1614,11 @@ Command Explorer::step(const Input& in) {
       state_ == State::startup)
     c = {};
   cmd_ = limit(c, dt);
+  // The wall guard judges the command about to go out; when it reacts, the robot stops now
+  // (braking is the base's and the layer's business, not the slew limit's).
+  const Guard g = on_wall_guard(in, cmd_, t);
+  if (g == Guard::stop) cmd_ = {};
+  else if (g == Guard::brake) cmd_.v_mps = 0.0f;
   return cmd_;
 }
 

@@ -72,6 +72,7 @@ enum class Reason : uint8_t {
   way_ahead_open,        // stop_at_end: the entropy facing ahead is the corridor's: no end here
   turn_blocked,          // recover: the last turn or scan timed out (rotation held near a wall): back off first
   opening_cue,           // follow: the heading is pulled sideways (an opening beside the robot): probe now
+  wall_ahead,            // the sonars see the commanded path closed within sonar_guard_m (before the layer stops)
 };
 const char* reason_name(Reason r);
 
@@ -121,6 +122,11 @@ struct Command {
 // classify. The firmware adapts core/junction_classifier.h to this when it is built.
 using ClassifyFn = bool (*)(void* ctx, const float* entropy, int n, float step_deg,
                             std::array<float, 4>& open_deg, int& n_open);
+
+// Wall-guard hook: how far the footprint can travel along the command (v, w) before touching
+// what the sonars see now (the safety layer's sonar-only free distance); < 0: not known (no
+// sonars): the guard is off. The firmware points it at SafetyLayer::sonar_free_along.
+using PathFreeFn = float (*)(void* ctx, float v_mps, float w_radps);
 
 struct ExplorerConfig {
   // Limits (the command is always clamped to these).
@@ -184,7 +190,10 @@ struct ExplorerConfig {
   float lateral_meas_gain = 0.2f;     // blend of one accepted measurement
   int lateral_confirm = 6;
   int lateral_resync_frames = 20;
-  float lateral_hold_m = 3.0f;        // without accepted measurements for this far: unknown
+  float lateral_hold_m = 3.0f;
+  float keep_right_wall_m = 1.0f;     // keep right: the right wall this far from the centre (0 = centre)
+  float keep_right_max_m = 0.6f;      // ... by at most this much
+  float keep_right_min_width_m = 2.7f;  // ... in corridors measured at least this wide        // without accepted measurements for this far: unknown
   int close_confirm_frames = 3;       // consecutive too-close frames before recovering
   float robot_half_width_m = 0.245f;
   float invalid_stop_s = 0.15f;       // perception invalid: stop translating after this
@@ -304,6 +313,19 @@ struct ExplorerConfig {
   // close (perceived distance, from the camera) is that wall: the reaction to a blocked path
   // follows at once, without the layer's wait for something that moves. 0 = off.
   float blocked_seen_wall_m = 0.85f;
+  // Wall guard: translating with the sonars' free distance along its command (path_free) below
+  // this, the explorer stops on its own before the safety layer's
+  // protective stop (0.35 m) has to: aligned with the corridor axis (perceived and odometric
+  // heading within sonar_guard_axis_deg) it is the corridor's end (stop_at_end, probe the
+  // sides); otherwise it is a side wall the robot was steered at (recover: back off if there
+  // is no room to turn, then scan). In a side advance or a back-off it ends that move as a
+  // blocked path does. In the free worlds every protective stop had been one of these
+  // (2026-12-14: 43 stops over 21 runs, all the footprint driven at a real wall). 0 = off.
+  float sonar_guard_m = 0.5f;
+  float sonar_guard_axis_deg = 12.0f;
+  float scan_ahead_drop_bits = 0.3f;  // the guard's recovery scan keeps ahead within this of the best
+  PathFreeFn path_free = nullptr;
+  void* path_free_ctx = nullptr;
   float startup_timeout_s = 3.0f;
   int startup_valid_frames = 5;
   // Optional junction classifier.
@@ -343,6 +365,11 @@ struct ExplorerStats {
   uint32_t pulled_frames = 0;        // follow/approach frames steered on the pull anchor
   uint32_t pull_resyncs = 0;         // pulls that outlasted pull_hold_m (anchor restarted)
   uint32_t align_back_offs = 0;      // align turns that reversed first for room
+  uint32_t wall_guards = 0;          // stops of the sonar wall guard (sonar_guard_m)
+  uint32_t wall_guard_ends = 0;      // ... of them taken as the corridor's end
+  uint32_t rotation_guards = 0;      // ... of them rotations in place the sonars saw closed
+  uint32_t wall_brakes = 0;          // translations zeroed in other states (slew remainders)
+  uint32_t forward_back_offs = 0;    // back-offs driven forward: the rear closed, the front open
   uint32_t state_entries[kStateCount] = {};
 };
 
@@ -455,6 +482,7 @@ class Explorer {
  public:
   // The lateral filter (for logs and tests): established, offset and width.
   [[nodiscard]] bool lateral_known() const;
+  [[nodiscard]] float keep_right_m() const;
   [[nodiscard]] float lateral_m() const { return lat_m_; }
   [[nodiscard]] float width_m() const { return width_m_; }
  private:
@@ -484,8 +512,14 @@ class Explorer {
   std::array<BlockedPlace, kBlockedPlaces> blocked_at_{};
   int blocked_next_ = 0;
   int64_t blocked_react_us_ = -1;  // last reaction
-  uint8_t blocked_back_ = 0;       // back_off for a blocked path: 1 forward was blocked, 2 a rotation
+  uint8_t blocked_back_ = 0;       // back_off for a blocked path: 1 forward was blocked, 2 a rotation,
+                                   // 3 a probe's rotation the wall guard stopped (then probe again),
+                                   // 4 another rotation it stopped (then scan); 3 and 4 back_off_m
   bool on_path_blocked(const Input& in, int64_t t);
+  enum class Guard : uint8_t { none, stop, brake };  // brake: translation zeroed, state kept
+  Guard on_wall_guard(const Input& in, const Command& cmd, int64_t t);
+  void side_advance_blocked(const Input& in, Reason why, int64_t t);
+  void back_off_blocked(Reason why, int64_t t);
   [[nodiscard]] int blocked_place_ahead(const Input& in, int64_t t) const;  // index or -1
   [[nodiscard]] bool stopped_at_seen_wall(const Input& in) const;
   float h_corridor_ = 0.0f;    // max entropy seen facing down the current corridor
@@ -513,6 +547,8 @@ class Explorer {
   double turned_ = 0.0;
   double turn_goal_ = 0.0;
   double back_x_ = 0.0, back_y_ = 0.0;
+  bool back_dir_chosen_ = false;
+  float back_dir_ = -1.0f;         // back_off: -1 reverse; +1 forward (the rear closed, the front open)
   double approach_m_ = 0.0;    // odometric distance to creep in approach
   bool sampling_ = false;      // probe: at the angle, sampling entropy
   int64_t sample_t0_us_ = 0;
@@ -560,6 +596,7 @@ class Explorer {
   std::array<uint16_t, kScanBins> scan_cnt_{};
   std::array<float, kScanBins> scan_mean_{};
   bool scan_for_junction_ = false;
+  bool scan_ahead_ = false;        // the recovery scan after a wall guard: prefer the way ahead
 
   // Transition ring.
   std::array<Transition, kTransitionRing> ring_{};

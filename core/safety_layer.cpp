@@ -230,9 +230,12 @@ int SafetyLayer::collect_obstacles(const SafetyInput& in, float dir, std::array<
 
 // Distance the footprint can travel along the commanded motion before touching an
 // obstacle point; for rotation in place, an equivalent arc length at the footprint's corner.
-float SafetyLayer::free_distance(const SafetyInput& in, SafetyReason& reason, int8_t& sonar) const {
+float SafetyLayer::free_distance(const SafetyInput& in, SafetyReason& reason, int8_t& sonar,
+                                 float& sonar_free, bool& sonar_stale) const {
   reason = SafetyReason::none;
   sonar = -1;
+  sonar_free = cfg_.lookahead_m;
+  sonar_stale = false;
   const float v = in.v_mps, w = in.w_radps;
   const float hl = cfg_.footprint_length_m * 0.5f, hw = cfg_.footprint_width_m * 0.5f;
   const bool rotating = std::fabs(v) < 0.01f;
@@ -243,6 +246,8 @@ float SafetyLayer::free_distance(const SafetyInput& in, SafetyReason& reason, in
   if (n == 0) {
     if (cfg_.require_sonar && in.n_sonars <= 0 && !in.vision_valid) {  // sonars required, none reported
       reason = SafetyReason::sonar_stale;
+      sonar_free = 0.0f;
+      sonar_stale = true;
       return 0.0f;
     }
     return cfg_.lookahead_m;
@@ -252,6 +257,7 @@ float SafetyLayer::free_distance(const SafetyInput& in, SafetyReason& reason, in
   const float corner = std::sqrt(hl * hl + hw * hw);
   const int steps = rotating ? static_cast<int>(kTurnSweepRad / kStepRad) : static_cast<int>(cfg_.lookahead_m / kStepM);
   float best = cfg_.lookahead_m;
+  bool sonar_hit = false;
   for (int k = 0; k <= steps; ++k) {
     float px, py, th, s;
     if (rotating) {
@@ -277,6 +283,11 @@ float SafetyLayer::free_distance(const SafetyInput& in, SafetyReason& reason, in
       const float lx = c * dx + sn * dy, ly = -sn * dx + c * dy;
       const float margin = rotating ? cfg_.turn_margin_m : 0.0f;
       const bool inside = std::fabs(lx) <= hl + margin && std::fabs(ly) <= hw + margin;
+      if (inside && obs[i].reason != SafetyReason::vision_obstacle && !sonar_hit) {
+        sonar_hit = true;  // the first step is the nearest: s grows with k
+        sonar_free = s;
+        sonar_stale = obs[i].reason == SafetyReason::sonar_stale;
+      }
       if (inside) {
         if (s < best || reason == SafetyReason::none) {
           best = std::min(best, s);
@@ -285,10 +296,11 @@ float SafetyLayer::free_distance(const SafetyInput& in, SafetyReason& reason, in
         }
       }
     }
-    if (reason != SafetyReason::none) break;
+    if (reason != SafetyReason::none && sonar_hit) break;
   }
   if (rotating) {
     // For rotation the only question is whether the sweep is clear of turn_margin.
+    sonar_free = sonar_hit ? 0.0f : cfg_.lookahead_m;
     return reason == SafetyReason::none ? cfg_.lookahead_m : 0.0f;
   }
   return best;
@@ -317,6 +329,19 @@ float SafetyLayer::sonar_free_ahead(const SafetyInput& in, float max_m) const {
     best = std::min(best, std::max(0.0f, obs[i].x - hl));
   }
   return best;
+}
+
+float SafetyLayer::sonar_free_along(const SafetyInput& in) const {
+  SafetyInput q = in;
+  q.vision_valid = false;
+  q.v_mps = std::isfinite(in.v_mps) ? std::clamp(in.v_mps, -cfg_.max_speed_mps, cfg_.max_speed_mps) : 0.0f;
+  q.w_radps = std::isfinite(in.w_radps) ? in.w_radps : 0.0f;
+  SafetyReason reason;
+  int8_t source = -1;
+  float sonar_free = 0.0f;
+  bool stale = false;
+  (void)free_distance(q, reason, source, sonar_free, stale);
+  return stale || !ring_complete_ ? -1.0f : sonar_free;
 }
 
 uint32_t SafetyLayer::interventions() const {
@@ -387,8 +412,11 @@ SafetyOutput SafetyLayer::filter(const SafetyInput& in) {
   q.w_radps = w;
   SafetyReason reason;
   int8_t source = -1;
-  const float free_m = free_distance(q, reason, source);
+  float sonar_free = 0.0f;
+  bool stale = false;
+  const float free_m = free_distance(q, reason, source, sonar_free, stale);
   out.free_m = free_m;
+  out.sonar_free_m = sonar_free;
   out.sonar = source;
   const bool rotating = std::fabs(v) < 0.01f;
   // While holding, the path counts as clear only beyond a small hysteresis, so that echo

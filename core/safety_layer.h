@@ -87,6 +87,10 @@ struct SafetyOutput {
   SafetyAction action = SafetyAction::pass;
   SafetyReason reason = SafetyReason::none;
   float free_m = 0;     // free distance along the commanded path
+  // The same from the sonars alone (the vision cue left out; stale transducers count): what
+  // the explorer's wall guard reads (explore::Input::sonar_free_m), so that a false vision
+  // detection, which only slows the robot, does not turn it either.
+  float sonar_free_m = 0;
   int8_t sonar = -1;    // the transducer whose echo (or silence) limited free_m; -1: none or vision
 };
 
@@ -123,6 +127,15 @@ class SafetyLayer {
   // when a forward transducer (or the whole ring) is stale. The vision cue's floor model
   // learns only while this covers the floor its image region sees (firmware/controller.cpp).
   float sonar_free_ahead(const SafetyInput& in, float max_m) const;
+  // A query, no effect on filter(): SafetyOutput::sonar_free_m for the command in in (v_mps,
+  // w_radps) and the readings as of the last filter(): how far the footprint can travel along
+  // the command before touching what the sonars see (rotation in place: lookahead_m when the
+  // sweep is clear, else 0); -1 (not known) when a stale transducer limits it or the ring has
+  // not reported in full yet: that is the layer's own business. The explorer's wall guard.
+  float sonar_free_along(const SafetyInput& in) const;
+  // Takes in the readings and the odometry pose of in (what filter() does first; a reading
+  // already taken in is not taken again), so that a query before the next filter() sees them.
+  void observe(const SafetyInput& in) { remember(in); }
   SafetyAction last_action() const { return last_action_; }
   // Events since the last drain, oldest first; at most kEventCapacity are kept.
   static constexpr int kEventCapacity = 16;
@@ -158,7 +171,8 @@ class SafetyLayer {
   float carving_range(int sonar, int slot) const;
   bool sees_through(const Reading& r, float px, float py) const;
   int collect_obstacles(const SafetyInput& in, float dir, std::array<Obstacle, kMaxObstacles>& obs) const;
-  float free_distance(const SafetyInput& in, SafetyReason& reason, int8_t& sonar) const;
+  float free_distance(const SafetyInput& in, SafetyReason& reason, int8_t& sonar, float& sonar_free,
+                      bool& sonar_stale) const;
   void record(int64_t t, SafetyAction a, SafetyReason r, float free_m);
 
   SafetyConfig cfg_{};

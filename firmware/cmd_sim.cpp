@@ -45,6 +45,8 @@
 
 #include "drivers/sim/world_toml.h"
 #include "firmware/args.h"
+#include "firmware/config.h"
+#include "firmware/run_setup.h"
 #include "firmware/commands.h"
 #include "firmware/sim_serve.h"
 #include "firmware/sim_session.h"
@@ -154,11 +156,11 @@ void print_json(const SimSession& s, const SimSummary& m, uint64_t seed, double 
               "\"collisions\":%u,\"min_clearance_m\":%.4f,\"coverage\":%.4f,\"corridors_visited\":%d,"
               "\"corridors\":%d,\"turns\":%u,\"dead_ends\":%u,\"ends\":%u,\"recoveries\":%u,\"scans\":%u,"
               "\"transitions\":%u,\"frames\":%u,\"obstacle_collisions\":%u,\"protective_stops\":%u,"
-              "\"safety_interventions\":%u,\"path_blocked\":%u,\"min_obstacle_clearance_m\":%s,",
+              "\"safety_interventions\":%u,\"path_blocked\":%u,\"wall_guards\":%u,\"min_obstacle_clearance_m\":%s,",
               json_escape(s.world().name).c_str(), seed, m.sim_s / 60.0, wall_s, m.distance_m, m.collisions,
               m.min_clearance_m, m.coverage, m.corridors_visited, m.corridors, m.turns, m.dead_ends, m.ends,
               m.recoveries, m.scans, m.transitions, m.frames, m.obstacle_collisions, m.protective_stops,
-              m.safety_interventions, m.blocked, min_obs);
+              m.safety_interventions, m.blocked, m.wall_guards, min_obs);
   std::printf("\"cpu\":{\"tick_budget_us\":%u,\"ticks\":%u,\"tick_mean_us\":%.2f,\"tick_max_us\":%u,"
               "\"tick_overruns\":%u,\"tasks\":[",
               sc.tick_budget_us(), ts.ticks, static_cast<double>(ts.mean_us()), ts.max_us, ts.overruns);
@@ -178,10 +180,11 @@ void print_text(const SimSession& s, const SimSummary& m, uint64_t seed, double 
               seed, m.sim_s / 60.0, wall_s);
   std::printf("  distance      %.1f m\n  collisions    %u\n  min clearance %.3f m\n  coverage      %.1f %%\n",
               m.distance_m, m.collisions, m.min_clearance_m, 100.0 * m.coverage);
-  std::printf("  obstacles     %u collisions, min clearance %s\n  safety layer  %u protective stops, %u interventions, %u blocked\n",
+  std::printf("  obstacles     %u collisions, min clearance %s\n  safety layer  %u protective stops, %u interventions, %u blocked\n"
+              "  wall guard    %u stops of the explorer's own (sonars, before the layer)\n",
               m.obstacle_collisions,
               m.min_obstacle_clearance_m >= 0.0 ? (std::to_string(m.min_obstacle_clearance_m).substr(0, 5) + " m").c_str() : "-",
-              m.protective_stops, m.safety_interventions, m.blocked);
+              m.protective_stops, m.safety_interventions, m.blocked, m.wall_guards);
   std::printf("  corridors     %d of %d visited\n  ends %u, turns %u, dead ends %u, recoveries %u, scans %u\n",
               m.corridors_visited, m.corridors, m.ends, m.turns, m.dead_ends, m.recoveries, m.scans);
   const sched::Scheduler& sc = s.controller().scheduler();
@@ -207,6 +210,9 @@ int cmd_sim(int argc, char** argv) {
   a.option("--seed", "N", "seed of the sensor noise and odometry drift", "1");
   a.option("--log", "FILE", "CSV, one row per control tick (true pose, state, perception)");
   a.option("--frames", "DIR", "record the frames and their true camera pose (truth.csv) into DIR");
+  a.option("--config", "FILE",
+           "configuration (lrnav.toml): its [explorer], [safety] and base speed limits (rates, camera and "
+           "calibration stay the simulator's); default: the built-in defaults");
   a.flag("--json", "print the summary as one JSON object");
   a.flag("--realtime", "pace the simulation to the wall clock (default: as fast as possible)");
   a.flag("--check", "exit 1 unless no collision (walls, boxes, people), clearance >= 0.15 m and coverage >= 80 %");
@@ -271,6 +277,30 @@ int cmd_sim(int argc, char** argv) {
   log.threshold = a.has("--verbose") ? hal::LogLevel::info : hal::LogLevel::warning;
   SimSessionOptions opt;
   opt.seed = static_cast<uint64_t>(seed);
+  if (a.has("--config")) {
+    const std::string path = a.value("--config");
+    Config cfg;
+    std::vector<ConfigError> errors;
+    if (!load_config_file(path, cfg, errors)) {
+      for (const ConfigError& e : errors) std::fprintf(stderr, "lrnav sim: %s\n", format_error(path, e).c_str());
+      return 2;
+    }
+    RunSetup setup;
+    std::string err;
+    if (!make_run_setup(cfg, path, setup, err)) {
+      std::fprintf(stderr, "lrnav sim: %s: %s\n", path.c_str(), err.c_str());
+      return 2;
+    }
+    // The robot's behaviour from the file; rates, budgets and timeouts stay the simulator's
+    // (lrnav run polls a serial base at four times the tick rate; the simulated base is read
+    // once a tick, as the closed-loop tests run it).
+    ControllerConfig& c = opt.controller;
+    c.explorer = setup.controller.explorer;
+    c.safety = setup.controller.safety;
+    c.vision_cue = setup.controller.vision_cue;
+    c.cue = setup.controller.cue;
+    c.cue_learn_margin_m = setup.controller.cue_learn_margin_m;
+  }
   SimSession session(world, opt, work, log);
   if (Status s = session.start(std::move(perception)); !s) {
     std::fprintf(stderr, "lrnav sim: the controller did not start: %s\n", errc_name(s.code));

@@ -171,6 +171,8 @@ const Key kKeys[] = {
     LR_BOOL("explorer.branch_memory", explorer.branch_memory),
     LR_REAL("explorer.branch_match_radius_m", explorer.branch_match_radius_m, 0.2, 10.0),
     LR_REAL("explorer.side_memory_radius_m", explorer.side_memory_radius_m, 0.0, 5.0),
+    LR_REAL("explorer.sonar_guard_m", explorer.sonar_guard_m, 0.0, 2.0),
+    LR_REAL("explorer.sonar_guard_axis_deg", explorer.sonar_guard_axis_deg, 0.0, 45.0),
 };
 
 #undef LR_REAL

@@ -94,6 +94,8 @@ struct ExplorerTuning {
   bool branch_memory = true;            // end stops: probe the exit taken least first
   double branch_match_radius_m = 2.0;   // an end stop this close to a remembered one is that place
   double side_memory_radius_m = 1.5;    // no side probe this close to one that found walls both sides
+  double sonar_guard_m = 0.5;           // sonars see the path closed this near: the explorer stops itself (0 = off)
+  double sonar_guard_axis_deg = 12.0;   // ... aligned within this: the corridor's end; otherwise recover
 };
 
 struct Config {

@@ -113,7 +113,10 @@ Status Controller::init(const ControllerConfig& cfg) {
               sched_.bad_task(), sched_.bad_reason());
     return s;
   }
-  if (Status s = explorer_.init(cfg.explorer); !s) {
+  explore::ExplorerConfig ec = cfg.explorer;
+  ec.path_free = &Controller::path_free_hook;  // the wall guard asks the layer (sonars only)
+  ec.path_free_ctx = this;
+  if (Status s = explorer_.init(ec); !s) {
     hal::logf(log_, hal::LogLevel::error, kComp, "explorer rejected its configuration");
     return s;
   }
@@ -229,10 +232,7 @@ void Controller::run_camera(int64_t now_us) {
     // Without sonars the cue learns from the frames it finds clear itself.
     FloorTeacher teacher = FloorTeacher::self;
     if (n_sonars_ > 0) {
-      SafetyInput si;
-      si.t_us = now_us;
-      si.n_sonars = n_sonars_;
-      si.sonar = sonar_;
+      const SafetyInput si = sonar_input(now_us);
       const float need = cue_.region_far_m() + cfg_.cue_learn_margin_m;
       teacher = safety_.sonar_free_ahead(si, need) >= need ? FloorTeacher::outside_clear : FloorTeacher::outside_busy;
     }
@@ -262,12 +262,9 @@ void Controller::run_explorer(int64_t now_us) {
   in.path_stopped = layer_stops && tel_.safety.reason != SafetyReason::starting;
   in.path_blocked = tel_.path_blocked;
   if (n_sonars_ > 0) {
-    SafetyInput si;
-    si.t_us = now_us;
-    si.n_sonars = n_sonars_;
-    si.sonar = sonar_;
-    in.room_to_rotate = safety_.room_to_rotate(si, cfg_.rotate_room_m);
+    in.room_to_rotate = safety_.room_to_rotate(sonar_input(now_us), cfg_.rotate_room_m);
   }
+  explorer_now_us_ = now_us;
   tel_.explorer_cmd = explorer_.step(in);
   explore::Transition tr;
   while (explorer_.pop_transition(tr)) {
@@ -344,22 +341,13 @@ void Controller::run_watchdog(int64_t now_us) {
     c.w_radps = c.w_radps > wmax ? wmax : (c.w_radps < -wmax ? -wmax : c.w_radps);
   }
   // The protective layer has the last word: the base gets its output and nothing else.
-  SafetyInput si;
-  si.t_us = now_us;
+  SafetyInput si = sonar_input(now_us);
   si.v_mps = c.v_mps;
   si.w_radps = c.w_radps;
-  si.n_sonars = n_sonars_;
-  si.sonar = sonar_;
   si.vision_valid = cfg_.vision_cue && tel_.cue.valid && last_cue_us_ >= 0 &&
                     now_us - last_cue_us_ <= cfg_.perception_timeout_us;
   si.vision_free_m = tel_.cue.detected ? tel_.cue.free_m : safety_.config().lookahead_m + 1.0f;
-  // Odometry places each sonar reading where it was taken (the echo model's memory).
-  si.odom_valid = tel_.odom.t_us > 0 && std::isfinite(tel_.odom.x_m) && std::isfinite(tel_.odom.y_m) &&
-                  std::isfinite(tel_.odom.theta_rad);
-  si.odom_x_m = tel_.odom.x_m;
-  si.odom_y_m = tel_.odom.y_m;
-  si.odom_theta_rad = tel_.odom.theta_rad;
-  si.odom_t_us = tel_.odom.t_us;
+  add_odometry(si);
   const SafetyOutput so = safety_.filter(si);
   tel_.safety = so;
   c.v_mps = so.v_mps;
@@ -391,6 +379,35 @@ void Controller::run_base(int64_t now_us) {
     s.t_us = r.t_us;
     s.valid = r.valid;
   }
+}
+
+float Controller::path_free_hook(void* self, float v_mps, float w_radps) {
+  Controller& c = *static_cast<Controller*>(self);
+  if (c.n_sonars_ <= 0) return -1.0f;
+  SafetyInput si = c.sonar_input(c.explorer_now_us_);
+  si.v_mps = v_mps;
+  si.w_radps = w_radps;
+  c.add_odometry(si);
+  c.safety_.observe(si);  // the readings the layer's next filter() judges the command with
+  return c.safety_.sonar_free_along(si);
+}
+
+void Controller::add_odometry(SafetyInput& si) const {
+  // Odometry places each sonar reading where it was taken (the echo model's memory).
+  si.odom_valid = tel_.odom.t_us > 0 && std::isfinite(tel_.odom.x_m) && std::isfinite(tel_.odom.y_m) &&
+                  std::isfinite(tel_.odom.theta_rad);
+  si.odom_x_m = tel_.odom.x_m;
+  si.odom_y_m = tel_.odom.y_m;
+  si.odom_theta_rad = tel_.odom.theta_rad;
+  si.odom_t_us = tel_.odom.t_us;
+}
+
+SafetyInput Controller::sonar_input(int64_t now_us) const {
+  SafetyInput si;
+  si.t_us = now_us;
+  si.n_sonars = n_sonars_;
+  si.sonar = sonar_;
+  return si;
 }
 
 void Controller::run_stats(int64_t) { log_stats(hal::LogLevel::debug); }

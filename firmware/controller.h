@@ -176,6 +176,14 @@ class Controller {
   void run_watchdog(int64_t now_us);
   void run_base(int64_t now_us);
   void run_stats(int64_t now_us);
+  // The sonar ring's latest readings as the safety layer's input at now_us (no command, no
+  // vision, no odometry): for its queries (room to rotate, free floor ahead).
+  SafetyInput sonar_input(int64_t now_us) const;
+  void add_odometry(SafetyInput& si) const;
+  // explore::PathFreeFn for the explorer's wall guard: the layer's sonar-only free distance
+  // along a command, from the readings now (-1 without sonars).
+  static float path_free_hook(void* self, float v_mps, float w_radps);
+  int64_t explorer_now_us_ = 0;
 
   hal::Camera& camera_;
   hal::Base& base_;

@@ -81,6 +81,8 @@ bool make_run_setup(const Config& cfg, const std::string& config_path, RunSetup&
   c.explorer.branch_memory = cfg.explorer.branch_memory;
   c.explorer.branch_match_radius_m = static_cast<float>(cfg.explorer.branch_match_radius_m);
   c.explorer.side_memory_radius_m = static_cast<float>(cfg.explorer.side_memory_radius_m);
+  c.explorer.sonar_guard_m = static_cast<float>(cfg.explorer.sonar_guard_m);
+  c.explorer.sonar_guard_axis_deg = static_cast<float>(cfg.explorer.sonar_guard_axis_deg);
   const fw::SafetyConfig& sf = cfg.safety;
   c.safety.stop_distance_m = static_cast<float>(sf.stop_distance_m);
   c.safety.slow_distance_m = static_cast<float>(sf.slow_distance_m);

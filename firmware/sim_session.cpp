@@ -75,6 +75,7 @@ SimSummary SimSession::summary() const {
     s.dead_ends = e.dead_ends;
     s.recoveries = e.recoveries;
     s.scans = e.scans;
+    s.wall_guards = e.wall_guards;
     s.transitions = e.transitions;
     s.frames = controller_->telemetry().frames;
     s.protective_stops = controller_->safety().protective_stops();

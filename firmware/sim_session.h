@@ -45,6 +45,7 @@ struct SimSummary {
   uint32_t protective_stops = 0;      // the safety layer's
   uint32_t safety_interventions = 0;  // slow, stop, hold
   uint32_t blocked = 0;               // stops that lasted blocked_after_us
+  uint32_t wall_guards = 0;           // the explorer's own stops before the layer's (sonar wall guard)
   double coverage = 0.0;             // fraction of the floor within 1 m of the path
   int corridors_visited = 0;
   int corridors = 0;

@@ -2,7 +2,8 @@
 // Closed loop per world (issue #4 "must show" and its targets): the whole controller with the
 // production perception on the simulated camera and base, 30 simulated minutes per world and
 // seed (about 6 s of CPU each). Asserted, as the issue's targets: no collision, minimum
-// clearance >= 0.15 m, coverage >= 0.80. The cases that meet them run in ctest (native builds
+// clearance >= 0.15 m, coverage >= 0.80; and issue #10's: no protective stop in these
+// obstacle-free worlds (the explorer's sonar wall guard stops it before the layer has to). The cases that meet them run in ctest (native builds
 // without sanitizers: lrnav_sim_closed_loop_pass_tests); the others are registered disabled
 // (LRNAV_SIM_CLOSED_LOOP=OFF) while the explorer does not meet them; docs/simulation.md has
 // the per-world figures.
@@ -55,7 +56,9 @@ TEST_P(ClosedLoop, NoCollisionClearanceAndCoverage) {
   RecordProperty("distance_m", std::to_string(m.distance_m));
   RecordProperty("protective_stops", std::to_string(m.protective_stops));
   RecordProperty("collisions", std::to_string(m.collisions));
+  RecordProperty("wall_guards", std::to_string(m.wall_guards));
   EXPECT_EQ(m.collisions, 0u);
+  EXPECT_EQ(m.protective_stops, 0u) << "issue #10: no protective stop in an obstacle-free world";
   EXPECT_GE(m.min_clearance_m, 0.15);
   EXPECT_GE(m.coverage, c.min_coverage) << "distance " << m.distance_m << " m, corridors " << m.corridors_visited
                                         << "/" << m.corridors << ", turns " << m.turns;
@@ -67,23 +70,20 @@ auto case_name = [](const ::testing::TestParamInfo<Case>& i) {
 };
 #define LRNAV_WORLD_SEEDS(w) Case{w, 1}, Case{w, 2}, Case{w, 3}
 #ifdef LRNAV_CLOSED_LOOP_PASSING
-// The worlds and seeds that meet all three targets (docs/simulation.md "Defaults of
-// 2026-12-14": the branch memory's approach on the snapped frame and the pull rejection on):
-// registered enabled on native builds without sanitizers (tests/sim/CMakeLists.txt).
+// The worlds and seeds that meet all the targets (docs/simulation.md "Defaults of
+// 2026-12-15": the sonar wall guard and keeping right in wide corridors): registered enabled on
+// native builds without sanitizers (tests/sim/CMakeLists.txt).
 INSTANTIATE_TEST_SUITE_P(Passing, ClosedLoop,
-                         ::testing::Values(Case{"", 2}, Case{"", 3}, LRNAV_WORLD_SEEDS("narrow_loop.toml"),
+                         ::testing::Values(LRNAV_WORLD_SEEDS(""), LRNAV_WORLD_SEEDS("narrow_loop.toml"),
                                            LRNAV_WORLD_SEEDS("facing_wall.toml"), LRNAV_WORLD_SEEDS("small_t.toml"),
-                                           Case{"comb.toml", 1}, Case{"comb.toml", 2}, Case{"grid.toml", 1},
-                                           Case{"grid.toml", 2}),
+                                           Case{"comb.toml", 2}, Case{"comb.toml", 3}, LRNAV_WORLD_SEEDS("grid.toml")),
                          case_name);
 #else
-// The rest, registered disabled unless LRNAV_SIM_CLOSED_LOOP=ON: the built-in world's seed 1
-// (coverage 79.7 %), comb seed 3 (minimum
-// clearance 0.134 m), grid seed 3 (coverage 77.9 %), wide_plus seeds 1-3 (coverage 64-77 %:
-// the side-advance edge search in its 3 m corridors and openings read towards the far wall).
+// The rest, registered disabled unless LRNAV_SIM_CLOSED_LOOP=ON: comb seed 1 (minimum clearance
+// 0.138 m), wide_plus seeds 1-3 (coverage 48-73 %: the side-advance edge search in its 3 m
+// corridors, openings read towards the far wall). No protective stop in any of them.
 INSTANTIATE_TEST_SUITE_P(Worlds, ClosedLoop,
-                         ::testing::Values(Case{"", 1}, Case{"comb.toml", 3}, Case{"grid.toml", 3},
-                                           LRNAV_WORLD_SEEDS("wide_plus.toml")),
+                         ::testing::Values(Case{"comb.toml", 1}, LRNAV_WORLD_SEEDS("wide_plus.toml")),
                          case_name);
 #endif
 #undef LRNAV_WORLD_SEEDS

@@ -129,16 +129,13 @@ TEST_P(FalseStops, NoProtectiveStopWithoutObstacles) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Worlds, FalseStops,
-                         ::testing::Values(Case{"wide_plus.toml", 4.0}, Case{"comb.toml", 5.0},
+                         ::testing::Values(Case{"wide_plus.toml", 30.0}, Case{"comb.toml", 5.0},
                                            Case{"narrow_loop.toml", 5.0}, Case{"grid.toml", 5.0},
-                                           Case{"small_t.toml", 3.0}),
+                                           Case{"small_t.toml", 3.0}, Case{"", 5.0}, Case{"facing_wall.toml", 4.0}),
                          name_of);
-// Not met yet (docs/safety.md), with the pull rejection on (2026-12-14): one stop each in the
-// built-in world and facing_wall within their first minutes. Run them with
-// --gtest_also_run_disabled_tests.
-INSTANTIATE_TEST_SUITE_P(DISABLED_Worlds, FalseStops,
-                         ::testing::Values(Case{"", 5.0}, Case{"facing_wall.toml", 4.0}),
-                         name_of);
+// The 30-minute runs of the other free worlds assert no protective stop too, in the plain
+// tree (tests/sim/closed_loop.cpp); wide_plus, whose 30-minute coverage case is not met yet,
+// is checked here over its whole 30 minutes.
 
 // The vision cue against the truth, frame by frame: "an obstacle ahead" when the footprint,
 // pushed straight ahead, touches a box or a person within 0.2..2.0 m (what the lower image
