@@ -173,6 +173,8 @@ const Key kKeys[] = {
     LR_REAL("explorer.side_memory_radius_m", explorer.side_memory_radius_m, 0.0, 5.0),
     LR_REAL("explorer.sonar_guard_m", explorer.sonar_guard_m, 0.0, 2.0),
     LR_REAL("explorer.sonar_guard_axis_deg", explorer.sonar_guard_axis_deg, 0.0, 45.0),
+    LR_REAL("explorer.keep_right_wall_m", explorer.keep_right_wall_m, 0.0, 3.0),
+    LR_REAL("explorer.keep_right_min_width_m", explorer.keep_right_min_width_m, 0.0, 10.0),
 };
 
 #undef LR_REAL

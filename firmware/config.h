@@ -96,6 +96,8 @@ struct ExplorerTuning {
   double side_memory_radius_m = 1.5;    // no side probe this close to one that found walls both sides
   double sonar_guard_m = 0.5;           // sonars see the path closed this near: the explorer stops itself (0 = off)
   double sonar_guard_axis_deg = 12.0;   // ... aligned within this: the corridor's end; otherwise recover
+  double keep_right_wall_m = 1.0;       // wide corridors: keep the right wall this far from the centre (0 = centre line)
+  double keep_right_min_width_m = 2.7;  // ... in corridors measured at least this wide
 };
 
 struct Config {

@@ -83,6 +83,8 @@ bool make_run_setup(const Config& cfg, const std::string& config_path, RunSetup&
   c.explorer.side_memory_radius_m = static_cast<float>(cfg.explorer.side_memory_radius_m);
   c.explorer.sonar_guard_m = static_cast<float>(cfg.explorer.sonar_guard_m);
   c.explorer.sonar_guard_axis_deg = static_cast<float>(cfg.explorer.sonar_guard_axis_deg);
+  c.explorer.keep_right_wall_m = static_cast<float>(cfg.explorer.keep_right_wall_m);
+  c.explorer.keep_right_min_width_m = static_cast<float>(cfg.explorer.keep_right_min_width_m);
   const fw::SafetyConfig& sf = cfg.safety;
   c.safety.stop_distance_m = static_cast<float>(sf.stop_distance_m);
   c.safety.slow_distance_m = static_cast<float>(sf.slow_distance_m);

@@ -191,5 +191,24 @@ TEST(Config, ExplorerMemoryKeys) {
   expect_one_error("[explorer]\nside_memory_radius_m = 6\n", "explorer.side_memory_radius_m", 2, "5");
   expect_one_error("[explorer]\nbranch_memory = 1\n", "explorer.branch_memory", 2, "expected a boolean");
 }
+
+// The wall guard's and keeping right's keys: defaults, values, named range errors.
+TEST(Config, ExplorerGuardAndKeepRightKeys) {
+  const Loaded d = load("");
+  EXPECT_DOUBLE_EQ(d.cfg.explorer.sonar_guard_m, 0.5);
+  EXPECT_DOUBLE_EQ(d.cfg.explorer.sonar_guard_axis_deg, 12.0);
+  EXPECT_DOUBLE_EQ(d.cfg.explorer.keep_right_wall_m, 1.0);
+  EXPECT_DOUBLE_EQ(d.cfg.explorer.keep_right_min_width_m, 2.7);
+  const Loaded l = load("[explorer]\nsonar_guard_m = 0\nsonar_guard_axis_deg = 20\nkeep_right_wall_m = 0.8\n"
+                        "keep_right_min_width_m = 3.2\n");
+  ASSERT_TRUE(l.ok);
+  EXPECT_DOUBLE_EQ(l.cfg.explorer.sonar_guard_m, 0.0);
+  EXPECT_DOUBLE_EQ(l.cfg.explorer.sonar_guard_axis_deg, 20.0);
+  EXPECT_DOUBLE_EQ(l.cfg.explorer.keep_right_wall_m, 0.8);
+  EXPECT_DOUBLE_EQ(l.cfg.explorer.keep_right_min_width_m, 3.2);
+  expect_one_error("[explorer]\nsonar_guard_m = 2.5\n", "explorer.sonar_guard_m", 2, "2");
+  expect_one_error("[explorer]\nsonar_guard_axis_deg = -1\n", "explorer.sonar_guard_axis_deg", 2, "45");
+  expect_one_error("[explorer]\nkeep_right_wall_m = 4\n", "explorer.keep_right_wall_m", 2, "3");
+}
 }  // namespace
 }  // namespace lrnav::fw
