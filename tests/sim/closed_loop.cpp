@@ -70,8 +70,8 @@ auto case_name = [](const ::testing::TestParamInfo<Case>& i) {
 };
 #define LRNAV_WORLD_SEEDS(w) Case{w, 1}, Case{w, 2}, Case{w, 3}
 #ifdef LRNAV_CLOSED_LOOP_PASSING
-// The worlds and seeds that meet all the targets (docs/simulation.md "Defaults of
-// 2026-12-15": the sonar wall guard and keeping right in wide corridors): registered enabled on
+// The worlds and seeds that meet all the targets (docs/simulation.md "The wall guard,
+// 2026-12-14": the sonar wall guard and keeping right in wide corridors): registered enabled on
 // native builds without sanitizers (tests/sim/CMakeLists.txt).
 INSTANTIATE_TEST_SUITE_P(Passing, ClosedLoop,
                          ::testing::Values(LRNAV_WORLD_SEEDS(""), LRNAV_WORLD_SEEDS("narrow_loop.toml"),
