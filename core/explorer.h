@@ -211,7 +211,7 @@ struct ExplorerConfig {
   float side_probe_interval_m = 3.0f;
   float side_probe_min_end_m = 3.0f;  // no side probe when the end is closer than this
   float side_probe_first_m = 1.0f;    // extra travel before the first probe in a new corridor
-  float side_open_drop_bits = 0.4f;   // side open: H >= H(along the corridor) - this
+  float side_open_drop_bits = 0.15f;  // side open: H >= H(along the corridor) - this
   float side_advance_m = 0.5f;        // without the edge search: first open probe to the centre
   float side_edge_step_m = 0.4f;      // edge search: step between probes of the chosen side (0 = off)
   int side_edge_max_steps = 8;
