@@ -364,5 +364,151 @@ TEST_F(Safety, RoomToRotateNeedsTheCornerCircleClearOfWalls) {
   EXPECT_EQ(layer.interventions(), 0u);
 }
 
+
+// SafetyOutput::sonar_free_m: the free distance from the sonars alone, beside free_m (which
+// takes the vision cue in): the explorer's wall guard reads it.
+TEST_F(Safety, SonarFreeLeavesTheVisionCueOut) {
+  SafetyInput in = obstacle_ahead(1000, 0.3f, 1.0f);
+  in.vision_valid = true;
+  in.vision_free_m = 0.6f;  // nearer than the echo (and above the floor, stop + margin)
+  SafetyOutput o = layer.filter(in);
+  EXPECT_EQ(o.reason, SafetyReason::vision_obstacle);
+  EXPECT_NEAR(o.free_m, 0.6f, 0.03f);
+  EXPECT_NEAR(o.sonar_free_m, 1.0f, 0.03f) << "the echo's, not the vision cue's";
+  // Nothing the sonars see ahead: lookahead_m, whatever the vision cue says.
+  SafetyLayer l2;
+  l2.init(cfg);
+  SafetyInput clear = clear_input(1000, 0.3f, 0);
+  clear.vision_valid = true;
+  clear.vision_free_m = 0.6f;
+  o = l2.filter(clear);
+  EXPECT_NEAR(o.free_m, 0.6f, 0.03f);
+  EXPECT_FLOAT_EQ(o.sonar_free_m, cfg.lookahead_m);
+  // The echo nearer than the vision obstacle: both are the echo's.
+  SafetyLayer l3;
+  l3.init(cfg);
+  in = obstacle_ahead(1000, 0.3f, 0.5f);
+  in.vision_valid = true;
+  in.vision_free_m = 1.5f;
+  o = l3.filter(in);
+  EXPECT_NEAR(o.free_m, 0.5f, 0.03f);
+  EXPECT_NEAR(o.sonar_free_m, 0.5f, 0.03f);
+}
+
+// sonar_free_along: the query the wall guard asks before the command goes out; the same as
+// filter()'s sonar_free_m for the same input.
+TEST_F(Safety, SonarFreeAlongIsTheFiltersSonarFree) {
+  struct Cmd {
+    float v, w;
+  };
+  for (const Cmd c : {Cmd{0.3f, 0.0f}, Cmd{0.3f, 0.8f}, Cmd{0.3f, -0.8f}, Cmd{-0.2f, 0.0f}, Cmd{9.0f, 0.0f},
+                      Cmd{0.0f, 0.8f}, Cmd{0.0f, -0.8f}, Cmd{0.0f, 0.0f}}) {
+    SCOPED_TRACE(testing::Message() << "v " << c.v << " w " << c.w);
+    SafetyInput in = obstacle_ahead(1000, c.v, 0.7f);
+    in.w_radps = c.w;
+    for (int i : {11, 12}) in.sonar[i].range_m = 0.4f;  // something behind
+    in.sonar[1].range_m = 0.3f;                          // and ahead-left
+    in.vision_valid = true;
+    in.vision_free_m = 0.5f;
+    SafetyLayer l;
+    l.init(cfg);
+    const SafetyOutput o = l.filter(in);
+    EXPECT_FLOAT_EQ(l.sonar_free_along(in), o.sonar_free_m);
+  }
+  // The values themselves: ahead the echo's distance, behind the rear echo's.
+  SafetyLayer l;
+  l.init(cfg);
+  SafetyInput in = obstacle_ahead(1000, 0.3f, 0.7f);
+  for (int i : {11, 12}) in.sonar[i].range_m = 0.4f;
+  (void)l.filter(in);
+  const uint32_t slowed = l.interventions();
+  EXPECT_NEAR(l.sonar_free_along(in), 0.7f, 0.03f);
+  in.v_mps = -0.2f;
+  EXPECT_NEAR(l.sonar_free_along(in), 0.4f, 0.05f);
+  EXPECT_EQ(l.interventions(), slowed) << "queries change nothing";
+  EXPECT_EQ(l.last_action(), SafetyAction::slow);
+}
+
+// Rotation in place: 0 when an echo lies within the circle the corners sweep (a wall 0.30 m
+// left of the centre: the side is clear of it, the corners come within 0.35 m), else
+// lookahead_m; the straight path beside that wall is clear.
+TEST_F(Safety, SonarFreeAlongARotationIsTheSweep) {
+  SafetyInput wall = clear_input(1000, 0.0f, 0.8f);
+  for (int i : {0, 15}) wall.sonar[i].range_m = 0.30f - 0.136f;
+  (void)layer.filter(wall);
+  EXPECT_FLOAT_EQ(layer.sonar_free_along(wall), 0.0f);
+  wall.w_radps = -0.8f;
+  EXPECT_FLOAT_EQ(layer.sonar_free_along(wall), 0.0f);
+  wall.v_mps = 0.3f;
+  wall.w_radps = 0.0f;
+  EXPECT_FLOAT_EQ(layer.sonar_free_along(wall), cfg.lookahead_m) << "straight on beside the wall";
+  SafetyLayer l2;
+  l2.init(cfg);
+  const SafetyInput clear = clear_input(1000, 0.0f, 0.8f, 0.5f);
+  (void)l2.filter(clear);
+  EXPECT_FLOAT_EQ(l2.sonar_free_along(clear), cfg.lookahead_m);
+}
+
+// Not known (-1): a stale transducer limits the path (the layer's own stop), or the ring has
+// not reported in full yet.
+TEST_F(Safety, SonarFreeAlongIsUnknownWhenStaleOrBeforeTheRingReported) {
+  SafetyInput in = clear_input(2'000'000, 0.3f, 0.0f);
+  in.sonar[3].t_us = 1000;  // a front transducer silent for 2 s
+  (void)layer.filter(in);
+  EXPECT_FLOAT_EQ(layer.sonar_free_along(in), -1.0f);
+  in.v_mps = -0.2f;  // reversing: the front transducer does not matter
+  EXPECT_FLOAT_EQ(layer.sonar_free_along(in), cfg.lookahead_m);
+  in.v_mps = 0.0f;   // rotating: every transducer does
+  in.w_radps = 0.5f;
+  EXPECT_FLOAT_EQ(layer.sonar_free_along(in), -1.0f);
+
+  SafetyLayer fresh;
+  fresh.init(cfg);
+  EXPECT_FLOAT_EQ(fresh.sonar_free_along(clear_input(1000, 0.3f, 0.0f)), -1.0f) << "no filter() yet";
+  SafetyInput partial = clear_input(1000, 0.3f, 0.0f);
+  partial.sonar[5].t_us = 0;  // not reported yet
+  EXPECT_EQ(fresh.filter(partial).reason, SafetyReason::starting);
+  EXPECT_FLOAT_EQ(fresh.sonar_free_along(clear_input(34000, 0.3f, 0.0f)), -1.0f);
+  (void)fresh.filter(clear_input(67000, 0.3f, 0.0f));
+  EXPECT_FLOAT_EQ(fresh.sonar_free_along(clear_input(67000, 0.3f, 0.0f)), cfg.lookahead_m);
+}
+
+// observe(): the query sees a new reading (as its echo arc) and the new odometry pose before
+// the next filter(), which then does not take the reading in twice.
+TEST_F(Safety, ObserveMakesANewReadingVisibleToTheQuery) {
+  (void)layer.filter(clear_input(1000, 0.3f, 0.0f));
+  // Transducer 2 (30 deg left) hears an echo at 0.5 m: its centre line passes left of the
+  // path, the right edge of its cone (15 deg) crosses it 0.38 m ahead of the footprint.
+  SafetyInput next = clear_input(34000, 0.3f, 0.0f);
+  next.sonar[2].range_m = 0.5f;
+  const float before = layer.sonar_free_along(next);
+  layer.observe(next);
+  const float after = layer.sonar_free_along(next);
+  EXPECT_FLOAT_EQ(before, cfg.lookahead_m);
+  EXPECT_NEAR(after, 0.38f, 0.03f);
+  const SafetyOutput o = layer.filter(next);
+  EXPECT_FLOAT_EQ(o.sonar_free_m, after);
+  SafetyLayer ref;  // the same readings through filter() alone
+  ref.init(cfg);
+  (void)ref.filter(clear_input(1000, 0.3f, 0.0f));
+  const SafetyOutput r = ref.filter(next);
+  EXPECT_FLOAT_EQ(o.free_m, r.free_m);
+  EXPECT_EQ(o.action, r.action);
+
+  // With odometry: an echo 1 m ahead, then 0.3 m driven without a new reading.
+  SafetyLayer l;
+  l.init(cfg);
+  SafetyInput in = obstacle_ahead(1000, 0.3f, 1.0f);
+  in.odom_valid = true;
+  (void)l.filter(in);
+  in.t_us = 120000;  // within the ring's 150 ms
+  in.odom_x_m = 0.3;
+  in.odom_t_us = 120000;
+  EXPECT_NEAR(l.sonar_free_along(in), 1.0f, 0.03f) << "the pose of the last filter()";
+  l.observe(in);
+  EXPECT_NEAR(l.sonar_free_along(in), 0.7f, 0.03f);
+  EXPECT_NEAR(l.filter(in).sonar_free_m, 0.7f, 0.03f);
+}
+
 }  // namespace
 }  // namespace lrnav

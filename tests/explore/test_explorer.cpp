@@ -46,12 +46,25 @@ struct Harness {
   Command cmd;
   std::vector<Transition> log;
   std::function<void(Harness&)> script;  // updates p before each step
+  // The wall guard's hook (ExplorerConfig::path_free), installed with sonar_hook: the sonars'
+  // free distance along a command (v, w); unset: -1 (not known).
+  std::function<float(float v, float w)> free_fn;
+  static float path_free(void* ctx, float v, float w) {
+    const auto* h = static_cast<const Harness*>(ctx);
+    return h->free_fn ? h->free_fn(v, w) : -1.0f;
+  }
 
-  explicit Harness(ExplorerConfig c = {}) : cfg(c) {
+  explicit Harness(ExplorerConfig c = {}, bool sonar_hook = false) : cfg(c) {
+    if (sonar_hook) {
+      cfg.path_free = &Harness::path_free;
+      cfg.path_free_ctx = this;
+    }
     EXPECT_TRUE(ex.init(cfg).ok());
     ex.reset(t);
     p = corridor(10.0f);
   }
+  Harness(const Harness&) = delete;  // the hook's context is this harness
+  Harness& operator=(const Harness&) = delete;
   static Percept corridor(float dist, float heading = 0.0f) {
     Percept q;
     q.valid = q.heading_valid = q.distance_valid = true;
@@ -1493,3 +1506,341 @@ TEST(Explorer, FacingWallRecoveryNeedsAFrameThatLooksLikeAWall) {
   ASSERT_TRUE(h.run_until(State::recover, 1.0));
   EXPECT_TRUE(h.saw(State::follow, State::recover, Reason::facing_wall));
 }
+
+// --- the sonar wall guard (ExplorerConfig::sonar_guard_m, path_free) ----------------------
+
+namespace {
+
+// The sonars' free distance along a command: ahead (v > 0), behind (v < 0), the sweep of a
+// rotation in place (v == 0).
+std::function<float(float, float)> free_along(float ahead, float behind, float rotation = 2.0f) {
+  return [=](float v, float) { return v > 0.0f ? ahead : (v < 0.0f ? behind : rotation); };
+}
+
+// Following at speed along the axis with the hook installed and saying nothing (-1).
+void follow_with_hook(Harness& h) {
+  h.to_follow();
+  h.run(1.0);
+  ASSERT_EQ(h.ex.state(), State::follow);
+  ASSERT_GT(h.cmd.v_mps, 0.1f);
+}
+
+TEST(ExplorerWallGuard, AlignedWithTheAxisTheWallAheadIsTheCorridorsEnd) {
+  Harness h({}, true);
+  follow_with_hook(h);
+  const uint32_t ends = h.ex.stats().ends;
+  h.free_fn = free_along(0.3f, 2.0f);  // the sonars see the path closed 0.3 m ahead
+  h.step();
+  EXPECT_EQ(h.ex.state(), State::stop_at_end);
+  ASSERT_NE(h.last(), nullptr);
+  EXPECT_EQ(h.last()->from, State::follow);
+  EXPECT_EQ(h.last()->reason, Reason::wall_ahead);
+  EXPECT_STREQ(reason_name(Reason::wall_ahead), "wall_ahead");
+  EXPECT_EQ(h.cmd.v_mps, 0.0f) << "the robot stops on the step the guard reacts";
+  EXPECT_EQ(h.cmd.w_radps, 0.0f);
+  EXPECT_EQ(h.ex.stats().wall_guards, 1u);
+  EXPECT_EQ(h.ex.stats().wall_guard_ends, 1u);
+  EXPECT_EQ(h.ex.stats().rotation_guards, 0u);
+  EXPECT_EQ(h.ex.stats().ends, ends + 1);
+}
+
+// Perceived 25 deg off the axis (beyond sonar_guard_axis_deg, 12): a side wall the robot was
+// steered at, not the end: recover, then scan; without room to turn, back off first.
+TEST(ExplorerWallGuard, OffTheAxisTheWallIsASideWallRecoverThenScan) {
+  for (const bool room : {true, false}) {
+    SCOPED_TRACE(room ? "room to rotate" : "no room to rotate");
+    Harness h({}, true);
+    follow_with_hook(h);
+    const uint32_t ends = h.ex.stats().ends;
+    h.free_fn = free_along(0.3f, 2.0f);
+    h.p = Harness::corridor(10.0f, 25.0f);
+    h.room = room;
+    h.step();
+    EXPECT_EQ(h.ex.state(), State::recover);
+    EXPECT_TRUE(h.saw(State::follow, State::recover, Reason::wall_ahead));
+    EXPECT_EQ(h.cmd.v_mps, 0.0f);
+    EXPECT_EQ(h.ex.stats().wall_guards, 1u);
+    EXPECT_EQ(h.ex.stats().wall_guard_ends, 0u);
+    EXPECT_EQ(h.ex.stats().ends, ends);
+    ASSERT_TRUE(h.run_until(State::scan, 10.0));
+    if (room) {
+      EXPECT_TRUE(h.saw(State::recover, State::scan, Reason::recovered_stop));
+      EXPECT_EQ(h.ex.stats().state_entries[static_cast<int>(State::back_off)], 0u);
+    } else {
+      EXPECT_TRUE(h.saw(State::recover, State::back_off, Reason::turn_blocked));
+      EXPECT_TRUE(h.saw(State::back_off, State::scan, Reason::backed_off));
+    }
+  }
+}
+
+// No reaction: the free distance not known (-1), at or beyond the guard distance, the guard
+// off (sonar_guard_m 0), or no hook at all.
+TEST(ExplorerWallGuard, NoReactionWithoutAKnownShortFreeDistance) {
+  struct Case {
+    const char* what;
+    float guard_m;
+    bool hook;
+    float ahead;
+  };
+  for (const Case& k : {Case{"unknown", 0.5f, true, -1.0f}, Case{"at the guard distance", 0.5f, true, 0.5f},
+                        Case{"guard off", 0.0f, true, 0.3f}, Case{"no hook", 0.5f, false, 0.3f}}) {
+    SCOPED_TRACE(k.what);
+    ExplorerConfig c;
+    c.sonar_guard_m = k.guard_m;
+    Harness h(c, k.hook);
+    follow_with_hook(h);
+    h.free_fn = free_along(k.ahead, k.ahead, k.ahead);
+    h.run(0.5);
+    EXPECT_EQ(h.ex.state(), State::follow);
+    EXPECT_GT(h.cmd.v_mps, 0.1f);
+    EXPECT_EQ(h.ex.stats().wall_guards, 0u);
+    EXPECT_EQ(h.ex.stats().wall_brakes, 0u);
+  }
+}
+
+// While the safety layer stops the robot (path_stopped) or reports the path blocked, its own
+// reaction path is in charge: the guard does not react.
+TEST(ExplorerWallGuard, NoReactionWhileTheLayerStopsOrBlocks) {
+  Harness h({}, true);
+  follow_with_hook(h);
+  h.free_fn = free_along(0.3f, 2.0f);
+  h.stopped = true;  // far from a seen wall: follow waits for the layer
+  h.step();
+  h.step();
+  EXPECT_EQ(h.ex.state(), State::follow);
+  EXPECT_EQ(h.ex.stats().wall_guards, 0u);
+  h.stopped = false;
+  h.blocked = true;  // the layer's lasting stop: the blocked reaction, not the guard's
+  h.step();
+  EXPECT_EQ(h.ex.state(), State::back_off);
+  ASSERT_NE(h.last(), nullptr);
+  EXPECT_EQ(h.last()->reason, Reason::path_blocked);
+  h.step();
+  EXPECT_EQ(h.ex.state(), State::back_off);
+  EXPECT_EQ(h.ex.stats().wall_guards, 0u);
+  EXPECT_EQ(h.ex.stats().blocked, 1u);
+}
+
+// The back-off reverses, unless the sonars see the rear closed within the guard distance
+// and the front farther open (by more than 0.1 m): then it drives ahead. Entered after a
+// bumper stall (recover waits until the robot stands still: no slew remainder).
+TEST(ExplorerWallGuard, TheBackOffDrivesAheadWhenTheRearIsClosedAndTheFrontOpen) {
+  struct Case {
+    const char* what;
+    float ahead, behind;
+    bool forward;
+  };
+  for (const Case& k : {Case{"rear closed, front open", 1.0f, 0.2f, true},
+                        Case{"rear open", 1.0f, 2.0f, false},
+                        Case{"rear unknown", 1.0f, -1.0f, false},
+                        Case{"rear beyond the guard distance", 2.0f, 0.6f, false}}) {
+    SCOPED_TRACE(k.what);
+    Harness h({}, true);
+    follow_with_hook(h);
+    h.free_fn = free_along(k.ahead, k.behind);
+    h.stalled = true;  // the bumper
+    h.step();
+    h.stalled = false;
+    ASSERT_EQ(h.ex.state(), State::recover);
+    ASSERT_TRUE(h.run_until(State::back_off, 5.0));
+    EXPECT_TRUE(h.saw(State::recover, State::back_off, Reason::stalled));
+    const double x0 = h.odom.x_m;
+    h.step();
+    if (k.forward) {
+      EXPECT_GT(h.cmd.v_mps, 0.0f);
+      EXPECT_EQ(h.ex.stats().forward_back_offs, 1u);
+    } else {
+      EXPECT_LT(h.cmd.v_mps, 0.0f);
+      EXPECT_EQ(h.ex.stats().forward_back_offs, 0u);
+    }
+    ASSERT_TRUE(h.run_until(State::scan, h.cfg.back_off_timeout_s + 1.0));
+    EXPECT_TRUE(h.saw(State::back_off, State::scan, Reason::backed_off));
+    EXPECT_NEAR(std::fabs(h.odom.x_m - x0), h.cfg.back_off_m, 0.03);
+    EXPECT_EQ(h.odom.x_m > x0, k.forward);
+    EXPECT_EQ(h.ex.stats().wall_guards, 0u);
+  }
+}
+
+// Rear and front both closed (the front no farther open by 0.1 m): no forward back-off; the
+// reversing back-off the guard ends at once (the rear is closed), on to the scan.
+TEST(ExplorerWallGuard, ABackOffWithBothWaysClosedEndsAtOnce) {
+  Harness h({}, true);
+  follow_with_hook(h);
+  h.free_fn = free_along(0.35f, 0.3f);
+  h.stalled = true;
+  h.step();
+  h.stalled = false;
+  ASSERT_TRUE(h.run_until(State::back_off, 5.0));
+  const double x0 = h.odom.x_m;
+  h.step();
+  EXPECT_EQ(h.ex.state(), State::scan);
+  EXPECT_TRUE(h.saw(State::back_off, State::scan, Reason::wall_ahead));
+  EXPECT_EQ(h.cmd.v_mps, 0.0f);
+  EXPECT_EQ(h.ex.stats().forward_back_offs, 0u);
+  EXPECT_EQ(h.ex.stats().wall_guards, 1u);
+  EXPECT_NEAR(h.odom.x_m, x0, 1e-9);
+}
+
+// A probe's rotation in place whose sweep the sonars see closed: back off back_off_m, stop
+// at the end again and probe anew; the end is not counted twice.
+TEST(ExplorerWallGuard, ARotationTheSonarsSeeClosedBacksOffAndProbesAgain) {
+  Harness h({}, true);
+  to_end(h);
+  use_scene(h, Scene{{kPi / 2}});
+  ASSERT_TRUE(h.run_until(State::probe_first, h.cfg.stop_timeout_s + 0.5));
+  const uint32_t ends = h.ex.stats().ends;
+  ASSERT_EQ(ends, 1u);
+  h.free_fn = free_along(2.0f, 2.0f, 0.0f);  // the sweep is closed, straight lines are open
+  const double x0 = h.odom.x_m;
+  h.step();
+  EXPECT_EQ(h.ex.state(), State::back_off);
+  EXPECT_TRUE(h.saw(State::probe_first, State::back_off, Reason::wall_ahead));
+  EXPECT_EQ(h.cmd.v_mps, 0.0f);
+  EXPECT_EQ(h.cmd.w_radps, 0.0f) << "the rotation stops on the step the guard reacts";
+  EXPECT_EQ(h.ex.stats().wall_guards, 1u);
+  EXPECT_EQ(h.ex.stats().rotation_guards, 1u);
+  h.free_fn = free_along(2.0f, 2.0f, 2.0f);  // backed off, the sweep is clear
+  h.step();
+  EXPECT_LT(h.cmd.v_mps, 0.0f) << "straight back";
+  ASSERT_TRUE(h.run_until(State::stop_at_end, h.cfg.back_off_timeout_s + 1.0));
+  EXPECT_TRUE(h.saw(State::back_off, State::stop_at_end, Reason::path_blocked));
+  EXPECT_NEAR(x0 - h.odom.x_m, h.cfg.back_off_m, 0.03) << "back_off_m, not blocked_back_off_m";
+  EXPECT_EQ(h.ex.stats().ends, ends) << "the same end";
+  ASSERT_TRUE(h.run_until(State::probe_first, h.cfg.stop_timeout_s + 0.5));
+  EXPECT_EQ(h.ex.stats().state_entries[static_cast<int>(State::probe_first)], 2u);
+  // (The probe order alternates with every probe that starts, so this one tries the right
+  // side first and then finds the left open.)
+  ASSERT_TRUE(h.run_until(State::follow, 20.0));
+  EXPECT_NEAR(h.odom.theta_rad, kPi / 2, 4.0 * kDeg) << "into the open side";
+  EXPECT_EQ(h.ex.stats().turns, 1u);
+  EXPECT_EQ(h.ex.stats().ends, ends);
+  EXPECT_EQ(h.ex.stats().rotation_guards, 1u);
+}
+
+// A scene for the recovery scan: the way ahead (theta 0, +-20 deg) and the way back (theta pi,
+// +-30 deg: the wider, so the plain recovery heads for it) with the given entropies.
+void scan_scene(Harness& h, float h_ahead, float h_back) {
+  h.script = [h_ahead, h_back](Harness& hh) {
+    if (hh.ex.state() == State::follow) {
+      hh.p = Harness::corridor(10.0f);
+      return;
+    }
+    hh.p = Harness::corridor(1.4f);
+    hh.p.heading_valid = false;
+    const double th = hh.odom.theta_rad;
+    hh.p.entropy = std::fabs(wrap_pi(th)) < 20.0 * kDeg ? h_ahead
+                   : std::fabs(wrap_pi(th - kPi)) < 30.0 * kDeg ? h_back
+                                                               : 3.0f;
+  };
+}
+
+// The heading the recovery after a wall guard (25 deg off the axis) ends up following on.
+double heading_after_guard_recovery(float h_ahead, float h_back, float drop_bits) {
+  ExplorerConfig c;
+  c.scan_ahead_drop_bits = drop_bits;
+  Harness h(c, true);
+  follow_with_hook(h);
+  EXPECT_NEAR(h.odom.theta_rad, 0.0, 2.0 * kDeg);
+  h.free_fn = free_along(0.3f, 2.0f);
+  h.p = Harness::corridor(10.0f, 25.0f);
+  h.step();
+  EXPECT_TRUE(h.saw(State::follow, State::recover, Reason::wall_ahead));
+  h.free_fn = free_along(2.0f, 2.0f);
+  scan_scene(h, h_ahead, h_back);
+  EXPECT_TRUE(h.run_until(State::scan, 5.0));
+  EXPECT_TRUE(h.saw(State::recover, State::scan, Reason::recovered_stop));
+  EXPECT_TRUE(h.run_until(State::follow, 360.0 / h.cfg.scan_turn_dps + 15.0));
+  EXPECT_TRUE(h.saw(State::scan, State::turn, Reason::scan_best_entropy));
+  return h.odom.theta_rad;
+}
+
+TEST(ExplorerWallGuard, TheRecoveryScanAfterAGuardKeepsTheWayAhead) {
+  // Control: a plain recovery (facing a wall) heads for the wider maximum, the way back.
+  {
+    Harness h;
+    h.p = Harness::corridor(0.5f);
+    ASSERT_TRUE(h.run_until(State::recover, 1.0));
+    EXPECT_TRUE(h.saw(State::startup, State::recover, Reason::facing_wall));
+    scan_scene(h, 5.0f, 5.0f);
+    ASSERT_TRUE(h.run_until(State::follow, 360.0 / h.cfg.scan_turn_dps + 15.0));
+    EXPECT_NEAR(std::fabs(wrap_pi(h.odom.theta_rad)), kPi, 8.0 * kDeg) << "the plain scan takes the way back";
+  }
+  // After the guard, equal maxima: the one ahead.
+  EXPECT_NEAR(wrap_pi(heading_after_guard_recovery(5.0f, 5.0f, 0.3f)), 0.0, 8.0 * kDeg);
+  // The one behind better by more than scan_ahead_drop_bits: it wins; by less: ahead still.
+  EXPECT_NEAR(std::fabs(wrap_pi(heading_after_guard_recovery(4.5f, 5.0f, 0.3f))), kPi, 8.0 * kDeg);
+  EXPECT_NEAR(wrap_pi(heading_after_guard_recovery(4.5f, 5.0f, 0.8f)), 0.0, 8.0 * kDeg);
+}
+
+// Keep right: in a corridor at least keep_right_min_width_m wide the follow target is right of
+// the centre line (Percept::lateral_m > 0 right), by 0.5 width - keep_right_wall_m, at most
+// keep_right_max_m; centred, the robot turns right (CW, w < 0).
+TEST(ExplorerKeepRight, WideCorridorsAreFollowedRightOfTheCentre) {
+  struct Case {
+    const char* what;
+    float width, wall_m, offset;
+  };
+  for (const Case& k : {Case{"3 m", 3.0f, 1.0f, 0.5f}, Case{"3.6 m: at most keep_right_max_m", 3.6f, 1.0f, 0.6f},
+                        Case{"2 m: narrower than keep_right_min_width_m", 2.0f, 1.0f, 0.0f},
+                        Case{"keep_right_wall_m 0", 3.0f, 0.0f, 0.0f}}) {
+    SCOPED_TRACE(k.what);
+    ExplorerConfig c;
+    c.keep_right_wall_m = k.wall_m;
+    c.side_probe_interval_m = 0.0f;
+    Harness h(c);
+    h.to_follow();
+    h.p.lateral_valid = true;
+    h.p.lateral_m = 0.0f;  // on the centre line
+    h.p.width_m = k.width;
+    for (int i = 0; i < 30 && !h.ex.lateral_known(); ++i) h.step();
+    ASSERT_TRUE(h.ex.lateral_known());
+    h.step();
+    h.step();
+    EXPECT_NEAR(h.ex.keep_right_m(), k.offset, 1e-4f);
+    if (k.offset > 0.0f) {
+      EXPECT_LT(h.cmd.w_radps, -0.05f) << "left of the target: turn right (clockwise)";
+    } else {
+      EXPECT_NEAR(h.cmd.w_radps, 0.0f, 1e-4f) << "on the target already";
+    }
+  }
+}
+
+TEST(ExplorerWallGuard, ValidateNamesTheNewFields) {
+  struct Case {
+    void (*set)(ExplorerConfig&);
+    const char* why;
+  };
+  const Case cases[] = {
+      {[](ExplorerConfig& c) { c.sonar_guard_m = -0.1f; }, "sonar_guard_m must be 0..2"},
+      {[](ExplorerConfig& c) { c.sonar_guard_m = 2.5f; }, "sonar_guard_m must be 0..2"},
+      {[](ExplorerConfig& c) { c.sonar_guard_axis_deg = 50.0f; }, "sonar_guard_axis_deg must be 0..45"},
+      {[](ExplorerConfig& c) { c.sonar_guard_axis_deg = -1.0f; }, "sonar_guard_axis_deg must be 0..45"},
+      {[](ExplorerConfig& c) { c.scan_ahead_drop_bits = 9.0f; }, "scan_ahead_drop_bits must be 0..8"},
+      {[](ExplorerConfig& c) { c.scan_ahead_drop_bits = NAN; }, "scan_ahead_drop_bits must be 0..8"},
+      {[](ExplorerConfig& c) { c.keep_right_wall_m = -0.5f; }, "keep_right_wall_m must be 0..3"},
+      {[](ExplorerConfig& c) { c.keep_right_wall_m = 3.5f; }, "keep_right_wall_m must be 0..3"},
+      {[](ExplorerConfig& c) { c.keep_right_max_m = 2.0f; }, "keep_right_max_m must be 0..1.5"},
+      {[](ExplorerConfig& c) { c.keep_right_min_width_m = 11.0f; }, "keep_right_min_width_m must be 0..10"},
+      {[](ExplorerConfig& c) { c.keep_right_min_width_m = -1.0f; }, "keep_right_min_width_m must be 0..10"},
+  };
+  for (const Case& k : cases) {
+    ExplorerConfig c;
+    k.set(c);
+    const char* why = nullptr;
+    EXPECT_FALSE(validate(c, &why).ok()) << k.why;
+    EXPECT_STREQ(why, k.why);
+    Explorer ex;
+    EXPECT_EQ(ex.init(c).code, lrnav::Errc::invalid_argument) << k.why;
+  }
+  ExplorerConfig edge;  // the ends of the ranges are valid
+  edge.sonar_guard_m = 0.0f;
+  edge.sonar_guard_axis_deg = 45.0f;
+  edge.scan_ahead_drop_bits = 0.0f;
+  edge.keep_right_wall_m = 3.0f;
+  edge.keep_right_max_m = 1.5f;
+  edge.keep_right_min_width_m = 10.0f;
+  const char* why = nullptr;
+  EXPECT_TRUE(validate(edge, &why).ok()) << why;
+}
+
+}  // namespace

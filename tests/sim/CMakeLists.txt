@@ -37,6 +37,7 @@ target_compile_definitions(lrnav_sim_closed_loop_pass_tests PRIVATE LRNAV_CLOSED
 if(NOT CMAKE_CROSSCOMPILING)
   add_test(NAME lrnav_sim_cli COMMAND ${CMAKE_COMMAND} -DLRNAV=$<TARGET_FILE:lrnav>
     -DWORLDS=${PROJECT_SOURCE_DIR}/worlds -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli
+    -DCONFIG=${PROJECT_SOURCE_DIR}/firmware/lrnav.toml
     -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_cli_test.cmake)
   set_tests_properties(lrnav_sim_cli PROPERTIES TIMEOUT 300)
 endif()

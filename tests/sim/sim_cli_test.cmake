@@ -101,6 +101,36 @@ check("bad world: exit ${rc}" rc EQUAL 2)
 string(FIND "${err}" "bad.toml:3: unknown key 'zz' in [robot]" at)
 check("bad world message: ${err}" at GREATER_EQUAL 0)
 
+# 4b. --config: a malformed configuration is rejected with its file and line; a valid one
+# (the robot's own, firmware/lrnav.toml) runs, and the summary has the wall guard's stops.
+file(WRITE ${OUT}/bad_config.toml "[explorer]\nbranch_memory = true\nsonar_guard_m = 7.5\n")
+execute_process(COMMAND ${LRNAV} sim --config ${OUT}/bad_config.toml --minutes 0.05 --json
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+check("bad config: exit ${rc}: ${err}" rc EQUAL 2)
+string(FIND "${err}" "bad_config.toml:3:" at)
+check("bad config message names neither the file nor line 3: ${err}" at GREATER_EQUAL 0)
+string(FIND "${err}" "sonar_guard_m" at)
+check("bad config message does not name the key: ${err}" at GREATER_EQUAL 0)
+file(WRITE ${OUT}/bad_syntax.toml "[explorer]\nbranch_memory = true\n\nsonar_guard_m 0.5\n")
+execute_process(COMMAND ${LRNAV} sim --config ${OUT}/bad_syntax.toml --minutes 0.05
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+check("bad config syntax: exit ${rc}: ${err}" rc EQUAL 2)
+string(FIND "${err}" "bad_syntax.toml:4:" at)
+check("bad config syntax message: ${err}" at GREATER_EQUAL 0)
+execute_process(COMMAND ${LRNAV} sim --config ${OUT}/no_such_config.toml --minutes 0.05
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+check("missing config: exit ${rc}: ${err}" rc EQUAL 2)
+string(FIND "${err}" "no_such_config.toml" at)
+check("missing config message: ${err}" at GREATER_EQUAL 0)
+execute_process(COMMAND ${LRNAV} sim --config ${CONFIG} --minutes 0.05 --json --quiet
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+check("--config ${CONFIG}: exit ${rc}: ${err}" rc EQUAL 0)
+string(JSON guards ERROR_VARIABLE jerr GET "${out}" wall_guards)
+check("--config: JSON key 'wall_guards' missing: ${jerr} in ${out}" jerr STREQUAL "NOTFOUND")
+check("--config: wall_guards '${guards}'" guards GREATER_EQUAL 0)
+string(JSON minutes GET "${out}" sim_minutes)
+check("--config: sim_minutes ${minutes}, asked for 0.05" minutes GREATER_EQUAL 0.05 AND minutes LESS 0.06)
+
 # 5. Bad options are named.
 execute_process(COMMAND ${LRNAV} sim --minutes abc RESULT_VARIABLE rc ERROR_VARIABLE err)
 check("--minutes abc: exit ${rc}" rc EQUAL 2)
