@@ -401,7 +401,7 @@ TEST_F(Safety, SonarFreeAlongIsTheFiltersSonarFree) {
   struct Cmd {
     float v, w;
   };
-  for (const Cmd c : {Cmd{0.3f, 0.0f}, Cmd{0.3f, 0.8f}, Cmd{0.3f, -0.8f}, Cmd{-0.2f, 0.0f}, Cmd{9.0f, 0.0f},
+  for (const Cmd c : {Cmd{0.3f, 0.0f}, Cmd{0.3f, 0.8f}, Cmd{0.3f, -0.8f}, Cmd{-0.2f, 0.0f}, Cmd{9.0f, 0.0f}, Cmd{9.0f, 2.0f},
                       Cmd{0.0f, 0.8f}, Cmd{0.0f, -0.8f}, Cmd{0.0f, 0.0f}}) {
     SCOPED_TRACE(testing::Message() << "v " << c.v << " w " << c.w);
     SafetyInput in = obstacle_ahead(1000, c.v, 0.7f);
@@ -471,6 +471,17 @@ TEST_F(Safety, SonarFreeAlongIsUnknownWhenStaleOrBeforeTheRingReported) {
   EXPECT_FLOAT_EQ(fresh.sonar_free_along(clear_input(34000, 0.3f, 0.0f)), -1.0f);
   (void)fresh.filter(clear_input(67000, 0.3f, 0.0f));
   EXPECT_FLOAT_EQ(fresh.sonar_free_along(clear_input(67000, 0.3f, 0.0f)), cfg.lookahead_m);
+
+  // No sonars at all (the base reports none): not known, whatever the vision cue sees.
+  SafetyLayer none;
+  none.init(cfg);
+  SafetyInput blind;
+  blind.t_us = 1000;
+  blind.v_mps = 0.3f;
+  blind.vision_valid = true;
+  blind.vision_free_m = 3.0f;
+  (void)none.filter(blind);
+  EXPECT_FLOAT_EQ(none.sonar_free_along(blind), -1.0f);
 }
 
 // observe(): the query sees a new reading (as its echo arc) and the new odometry pose before

@@ -1596,6 +1596,18 @@ TEST(ExplorerWallGuard, NoReactionWithoutAKnownShortFreeDistance) {
     EXPECT_EQ(h.ex.stats().wall_guards, 0u);
     EXPECT_EQ(h.ex.stats().wall_brakes, 0u);
   }
+  // The guard off (sonar_guard_m 0): no rotation guard either, though the sweep is closed.
+  ExplorerConfig c;
+  c.sonar_guard_m = 0.0f;
+  Harness h(c, true);
+  to_end(h);
+  use_scene(h, Scene{{kPi / 2}});
+  ASSERT_TRUE(h.run_until(State::probe_first, h.cfg.stop_timeout_s + 0.5));
+  h.free_fn = free_along(0.0f, 0.0f, 0.0f);
+  ASSERT_TRUE(h.run_until(State::follow, 10.0));
+  EXPECT_TRUE(h.saw(State::probe_first, State::follow, Reason::first_side_open));
+  EXPECT_EQ(h.ex.stats().wall_guards, 0u);
+  EXPECT_EQ(h.ex.stats().rotation_guards, 0u);
 }
 
 // While the safety layer stops the robot (path_stopped) or reports the path blocked, its own
@@ -1781,7 +1793,8 @@ TEST(ExplorerKeepRight, WideCorridorsAreFollowedRightOfTheCentre) {
     float width, wall_m, offset;
   };
   for (const Case& k : {Case{"3 m", 3.0f, 1.0f, 0.5f}, Case{"3.6 m: at most keep_right_max_m", 3.6f, 1.0f, 0.6f},
-                        Case{"2 m: narrower than keep_right_min_width_m", 2.0f, 1.0f, 0.0f},
+                        Case{"2 m: no wider than twice keep_right_wall_m", 2.0f, 1.0f, 0.0f},
+                        Case{"2.5 m: narrower than keep_right_min_width_m", 2.5f, 1.0f, 0.0f},
                         Case{"keep_right_wall_m 0", 3.0f, 0.0f, 0.0f}}) {
     SCOPED_TRACE(k.what);
     ExplorerConfig c;
