@@ -1252,8 +1252,10 @@ Explorer::Guard Explorer::on_wall_guard(const Input& in, const Command& cmd, int
   }
   const bool forward = cmd.v_mps > 0.0f;
   const bool advancing = state_ == State::side_advance && (advance_phase_ == 1 || advance_phase_ == 4);
-  const bool guarded = (forward && (state_ == State::follow || state_ == State::approach)) || advancing ||
-                       state_ == State::back_off;
+  // A back-off is guarded in its own direction; the slew limit's remainder of the motion
+  // before it (forward, entered at speed) is braked below, not taken for a closed rear.
+  const bool backing = state_ == State::back_off && (!back_dir_chosen_ || forward == (back_dir_ > 0.0f));
+  const bool guarded = (forward && (state_ == State::follow || state_ == State::approach)) || advancing || backing;
   const float free_m = cfg_.path_free(cfg_.path_free_ctx, cmd.v_mps, cmd.w_radps);
   if (!(free_m >= 0.0f) || free_m >= cfg_.sonar_guard_m) return Guard::none;
   if (!guarded) {  // the slew limit's remainder of an earlier motion (a turn begun while reversing)
@@ -1263,7 +1265,7 @@ Explorer::Guard Explorer::on_wall_guard(const Input& in, const Command& cmd, int
   ++stats_.wall_guards;
   if (advancing) {
     side_advance_blocked(in, Reason::wall_ahead, t);
-  } else if (state_ == State::back_off) {
+  } else if (backing) {
     back_off_blocked(Reason::wall_ahead, t);
   } else {
     const Percept& p = in.percept;

@@ -1693,6 +1693,30 @@ TEST(ExplorerWallGuard, ABackOffWithBothWaysClosedEndsAtOnce) {
   EXPECT_NEAR(h.odom.x_m, x0, 1e-9);
 }
 
+// A back-off entered at speed (the layer's blocked path reported for one step, the front
+// closed within the guard distance, the rear open): the slew limit's forward remainder is no
+// back-off motion. The guard brakes it and the robot backs off blocked_back_off_m, then stops
+// at the blocked way as an end.
+TEST(ExplorerWallGuard, ABackOffEnteredAtSpeedBacksOffThoughTheFrontIsClosed) {
+  Harness h({}, true);
+  follow_with_hook(h);
+  h.free_fn = free_along(0.3f, 2.0f);
+  const double x0 = h.odom.x_m;
+  h.blocked = true;
+  h.step();
+  h.blocked = false;
+  ASSERT_EQ(h.ex.state(), State::back_off);
+  h.step();
+  EXPECT_EQ(h.ex.state(), State::back_off) << "the forward remainder is braked, not taken for the back-off";
+  EXPECT_LE(h.cmd.v_mps, 0.0f);
+  ASSERT_TRUE(h.run_until(State::stop_at_end, h.cfg.back_off_timeout_s + 6.0));
+  EXPECT_TRUE(h.saw(State::back_off, State::stop_at_end, Reason::path_blocked));
+  EXPECT_FALSE(h.saw(State::back_off, State::stop_at_end, Reason::wall_ahead));
+  EXPECT_NEAR(x0 - h.odom.x_m, h.cfg.blocked_back_off_m, 0.05);
+  EXPECT_EQ(h.ex.stats().wall_guards, 0u);
+  EXPECT_GE(h.ex.stats().wall_brakes, 1u);
+}
+
 // A probe's rotation in place whose sweep the sonars see closed: back off back_off_m, stop
 // at the end again and probe anew; the end is not counted twice.
 TEST(ExplorerWallGuard, ARotationTheSonarsSeeClosedBacksOffAndProbesAgain) {
