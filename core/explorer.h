@@ -190,10 +190,10 @@ struct ExplorerConfig {
   float lateral_meas_gain = 0.2f;     // blend of one accepted measurement
   int lateral_confirm = 6;
   int lateral_resync_frames = 20;
-  float lateral_hold_m = 3.0f;
+  float lateral_hold_m = 3.0f;        // without accepted measurements for this far: unknown
   float keep_right_wall_m = 1.0f;     // keep right: the right wall this far from the centre (0 = centre)
   float keep_right_max_m = 0.6f;      // ... by at most this much
-  float keep_right_min_width_m = 2.7f;  // ... in corridors measured at least this wide        // without accepted measurements for this far: unknown
+  float keep_right_min_width_m = 2.7f;  // ... in corridors measured at least this wide
   int close_confirm_frames = 3;       // consecutive too-close frames before recovering
   float robot_half_width_m = 0.245f;
   float invalid_stop_s = 0.15f;       // perception invalid: stop translating after this

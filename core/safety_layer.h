@@ -88,7 +88,7 @@ struct SafetyOutput {
   SafetyReason reason = SafetyReason::none;
   float free_m = 0;     // free distance along the commanded path
   // The same from the sonars alone (the vision cue left out; stale transducers count): what
-  // the explorer's wall guard reads (explore::Input::sonar_free_m), so that a false vision
+  // the explorer's wall guard reads (through sonar_free_along), so that a false vision
   // detection, which only slows the robot, does not turn it either.
   float sonar_free_m = 0;
   int8_t sonar = -1;    // the transducer whose echo (or silence) limited free_m; -1: none or vision
