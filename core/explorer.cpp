@@ -1223,9 +1223,10 @@ void Explorer::back_off_blocked(Reason why, int64_t t) {
   }
 }
 
-// The wall guard (ExplorerConfig::sonar_guard_m): the sonars see the path of the last command
-// closed within the guard distance while the robot translates. Returns true when it reacted
-// (the state changed; the command of this step is zero).
+// The wall guard (ExplorerConfig::sonar_guard_m): the sonars see the path of the command about
+// to go out closed (translating: within the guard distance; rotating in place: the sweep).
+// Guard::stop: the state changed and the command of this step is zero; Guard::brake: only the
+// translation is zeroed (a slew remainder in a state that does not translate).
 Explorer::Guard Explorer::on_wall_guard(const Input& in, const Command& cmd, int64_t t) {
   if (cfg_.sonar_guard_m <= 0.0f || cfg_.path_free == nullptr) return Guard::none;
   if (in.path_stopped || in.path_blocked) return Guard::none;  // the layer's own reaction
@@ -1572,10 +1573,11 @@ Command Explorer::step(const Input& in) {
                                              : cfg_.back_off_timeout_s;
       if (std::sqrt(dx * dx + dy * dy) >= static_cast<double>(goal) || elapsed_s(t) > limit) {
         if (blocked_back_ == 1 || blocked_back_ == 3) {  // forward was blocked: the way ahead counts as an end
-          if (blocked_back_ == 1) ++stats_.ends;          // 3: a probe's turn, its end counted already
+          const bool probe_again = blocked_back_ == 3;  // a probe's turn the guard stopped: counted already
+          if (!probe_again) ++stats_.ends;
           blocked_back_ = 0;
           blocked_stop_ = true;
-          enter(State::stop_at_end, Reason::path_blocked, t);
+          enter(State::stop_at_end, probe_again ? Reason::backed_off : Reason::path_blocked, t);
         } else {
           blocked_back_ = 0;
           scan_for_junction_ = false;

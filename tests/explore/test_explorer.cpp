@@ -1739,7 +1739,7 @@ TEST(ExplorerWallGuard, ARotationTheSonarsSeeClosedBacksOffAndProbesAgain) {
   h.step();
   EXPECT_LT(h.cmd.v_mps, 0.0f) << "straight back";
   ASSERT_TRUE(h.run_until(State::stop_at_end, h.cfg.back_off_timeout_s + 1.0));
-  EXPECT_TRUE(h.saw(State::back_off, State::stop_at_end, Reason::path_blocked));
+  EXPECT_TRUE(h.saw(State::back_off, State::stop_at_end, Reason::backed_off));
   EXPECT_NEAR(x0 - h.odom.x_m, h.cfg.back_off_m, 0.03) << "back_off_m, not blocked_back_off_m";
   EXPECT_EQ(h.ex.stats().ends, ends) << "the same end";
   ASSERT_TRUE(h.run_until(State::probe_first, h.cfg.stop_timeout_s + 0.5));
